@@ -1,0 +1,75 @@
+find_package(embree 3 REQUIRED CONFIG)
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(TinyGLTF REQUIRED CONFIG)
+find_package(glm REQUIRED CONFIG)
+find_package(TBB REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# FLANN's C++ API is header-only; linking its CMake targets would pull a
+# whole static archive into every binary (TOOLCHAIN.md).
+add_library(pm_flann INTERFACE)
+target_link_libraries(pm_flann INTERFACE PkgConfig::LZ4 OpenMP::OpenMP_CXX)
+
+add_library(photonmap SHARED
+  src/core/names.cpp
+  src/geometry/embree_scene.cpp
+  src/image/exr.cpp
+  src/image/image_metrics.cpp
+  src/image/regions.cpp
+  src/image/png.cpp
+  src/photons/kd_tree.cpp
+  src/photons/photon_maps.cpp
+  src/photons/photon_tracer.cpp
+  src/photons/radiance_estimate.cpp
+  src/render/integrator.cpp
+  src/render/render.cpp
+  src/scene/effects_analysis.cpp
+  src/scene/gltf_accessor.cpp
+  src/scene/gltf_loader.cpp
+  src/scene/light_sampling.cpp
+  src/scene/material.cpp
+  src/scene/material_mapping.cpp
+  src/scene/scene.cpp
+  src/settings/settings_json.cpp
+)
+add_library(photonmap::photonmap ALIAS photonmap)
+set_target_properties(photonmap PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(photonmap PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(photonmap
+  PUBLIC glm::glm
+  PRIVATE embree OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb pm_flann PkgConfig::STB nlohmann_json::nlohmann_json)
+target_compile_options(photonmap PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# Tests reach internal headers through this target.
+add_library(photonmap_internal INTERFACE)
+target_include_directories(photonmap_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(photonmap_internal INTERFACE photonmap TBB::tbb)
+
+add_executable(photonmap_cli cli/main.cpp cli/arguments.cpp cli/progress_bar.cpp)
+set_target_properties(photonmap_cli PROPERTIES OUTPUT_NAME photonmap)
+target_link_libraries(photonmap_cli PRIVATE photonmap)
+
+# Install: library, headers, CLI and a CMake package for find_package(photonmap).
+include(CMakePackageConfigHelpers)
+install(TARGETS photonmap EXPORT photonmapTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS photonmap_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/photonmap DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT photonmapTargets NAMESPACE photonmap::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/photonmap)
+configure_package_config_file(cmake/photonmapConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/photonmapConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/photonmap)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/photonmapConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/photonmapConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/photonmapConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/photonmap)

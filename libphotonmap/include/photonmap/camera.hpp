@@ -1,0 +1,22 @@
+#pragma once
+#include <glm/vec3.hpp>
+#include <string>
+
+namespace pm {
+
+// A pinhole camera in world space. yfov is the full vertical field of view in
+// radians; the aspect ratio comes from the frame's width / height.
+struct Camera {
+    glm::vec3 eye{0.0f, 0.0f, 1.0f};
+    glm::vec3 forward{0.0f, 0.0f, -1.0f}; // unit
+    glm::vec3 up{0.0f, 1.0f, 0.0f};       // unit, orthogonal to forward
+    float yfov = 0.8f;
+    std::string name;
+
+    // Throws SettingsError when eye == target, up is parallel to the view
+    // direction, or yfov is outside (0, pi).
+    static Camera look_at(const glm::vec3& eye, const glm::vec3& target,
+                          const glm::vec3& up, float yfov);
+};
+
+} // namespace pm

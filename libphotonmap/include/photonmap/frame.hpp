@@ -1,0 +1,43 @@
+#pragma once
+// A rendered frame: one linear RGB float image per component layer.
+#include <array>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pm {
+
+enum class Layer { combined, direct, specular, caustic, indirect, emitted, photons };
+inline constexpr std::array<Layer, 7> kAllLayers{Layer::combined, Layer::direct, Layer::specular,
+                                                Layer::caustic, Layer::indirect, Layer::emitted,
+                                                Layer::photons};
+
+std::string to_string(Layer layer);
+std::optional<Layer> layer_from_string(const std::string& name);
+
+// Row-major, row 0 at the top, RGB interleaved, linear radiance.
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgb;
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), rgb(std::size_t(w) * h * 3, 0.0f) {}
+};
+
+// Ordered (phase name, seconds) pairs.
+using PhaseTimings = std::vector<std::pair<std::string, double>>;
+
+struct Frame {
+    int width = 0;
+    int height = 0;
+    // Indexed by Layer; a layer the render plan skipped is absent (nullopt).
+    std::array<std::optional<Image>, kAllLayers.size()> layers;
+    PhaseTimings timings;
+    std::vector<std::string> warnings;
+
+    bool has(Layer l) const { return layers[std::size_t(l)].has_value(); }
+    const Image& layer(Layer l) const; // throws pm::Error when absent
+};
+
+} // namespace pm

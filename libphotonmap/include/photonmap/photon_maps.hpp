@@ -1,0 +1,63 @@
+#pragma once
+// The view-independent state of a scene: global and caustic photon maps in
+// kd-trees, with irradiance precomputed at global photons. Immutable after
+// build and safe to share between threads.
+#include <photonmap/frame.hpp>
+#include <photonmap/progress.hpp>
+#include <photonmap/settings.hpp>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pm {
+
+class Scene;
+namespace detail { struct PhotonMapsData; }
+
+struct BuildOptions {
+    ProgressCallback progress;
+    const CancelToken* cancel = nullptr;
+    ThreadSettings threads;
+};
+
+struct PhotonMapStats {
+    std::uint64_t global_emitted = 0;
+    std::uint64_t caustic_emitted = 0;
+    std::size_t global_stored = 0;
+    std::size_t caustic_stored = 0;
+    std::size_t irradiance_points = 0;
+    std::size_t kd_trees_built = 0;
+    bool global_built = false;
+    bool caustic_built = false;
+    std::string global_reason;   // why the map was (not) built
+    std::string caustic_reason;
+    PhaseTimings timings;        // emission + tracing, kd-tree build, irradiance
+    std::vector<std::string> warnings;
+};
+
+class PhotonMaps {
+public:
+    // Traces photons and builds only the maps the scene's effects (and the
+    // settings' toggles) call for. Throws SettingsError, Cancelled.
+    static std::shared_ptr<const PhotonMaps> build(const Scene& scene, const PhotonSettings& settings,
+                                                   const BuildOptions& options = {});
+
+    explicit PhotonMaps(std::unique_ptr<detail::PhotonMapsData> data);
+    ~PhotonMaps();
+    PhotonMaps(const PhotonMaps&) = delete;
+    PhotonMaps& operator=(const PhotonMaps&) = delete;
+
+    const PhotonSettings& settings() const;
+    const PhotonMapStats& stats() const;
+    // Bytes held by photons, precomputed irradiance and kd-trees.
+    std::size_t bytes() const;
+
+    const detail::PhotonMapsData& data() const { return *m_data; }
+
+private:
+    std::unique_ptr<detail::PhotonMapsData> m_data;
+};
+
+} // namespace pm

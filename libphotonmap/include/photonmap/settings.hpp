@@ -1,0 +1,66 @@
+#pragma once
+// Settings as plain structs; their defaults live here and nowhere else.
+// JSON (de)serialisation with the same key names is in settings_json.hpp.
+#include <cstdint>
+#include <string>
+
+namespace pm {
+
+// Force an effect on or off, or let the scene analysis decide.
+enum class Toggle { automatic, on, off };
+
+// View-independent settings: everything that shapes the photon maps. Together
+// with the scene bytes they identify a cached build.
+struct PhotonSettings {
+    // Photons emitted for the global map, shared among lights by power.
+    std::uint64_t global_photons = 200'000;
+    // Photons emitted for the caustic map; only L S+ D paths are kept.
+    std::uint64_t caustic_photons = 2'000'000;
+    // Bounces after which a photon path stops (Russian roulette usually ends it first).
+    int max_depth = 16;
+    // Nearest photons used for the irradiance precomputed at global photons.
+    int global_k = 64;
+    // Maximum gather radius of the global estimate, as a fraction of the
+    // scene's bounding-box diagonal (so results do not depend on scene scale).
+    double global_radius = 0.06;
+    // Irradiance is precomputed at every n-th global photon (Christensen 1999).
+    int irradiance_stride = 1;
+    std::uint64_t seed = 1;
+    Toggle caustics = Toggle::automatic;
+    Toggle global_map = Toggle::automatic;
+};
+
+// Per-frame settings: only the ray-tracing gather depends on them.
+struct RenderSettings {
+    int width = 512;
+    int height = 512;
+    // Jittered, stratified camera samples per pixel.
+    int spp = 4;
+    // Final-gather rays per camera sample at the first diffuse hit.
+    int gather_rays = 32;
+    // Shadow rays per area light per camera sample.
+    int area_samples = 2;
+    // Nearest caustic photons in the caustic radiance estimate.
+    int caustic_k = 64;
+    // Maximum caustic gather radius, as a fraction of the bounding-box diagonal.
+    double caustic_radius = 0.015;
+    // Rays that sample a glossy lobe at the first glossy hit.
+    int glossy_samples = 4;
+    // Longest chain of specular/glossy bounces followed from the camera.
+    int max_specular_depth = 12;
+    std::uint64_t seed = 1;
+};
+
+// Where a worker pool is involved: 0 means all hardware threads.
+struct ThreadSettings {
+    int threads = 0;
+};
+
+std::string to_string(Toggle t);
+Toggle toggle_from_string(const std::string& s); // throws SettingsError
+
+// Throws SettingsError naming the field when a value is out of range.
+void validate(const PhotonSettings& s);
+void validate(const RenderSettings& s);
+
+} // namespace pm

@@ -1,0 +1,25 @@
+#pragma once
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <cstdint>
+#include <limits>
+
+namespace pm::detail {
+
+struct Ray {
+    glm::vec3 origin;
+    glm::vec3 dir; // unit
+    float tmax = std::numeric_limits<float>::infinity();
+};
+
+inline constexpr std::uint32_t kNoHit = 0xffffffffu;
+
+struct Hit {
+    float t = 0.0f;
+    std::uint32_t mesh = kNoHit;   // index into SceneData::meshes
+    std::uint32_t triangle = 0;
+    glm::vec2 uv{0.0f};            // barycentrics of vertices 1 and 2
+    bool valid() const { return mesh != kNoHit; }
+};
+
+} // namespace pm::detail

@@ -1,0 +1,39 @@
+#pragma once
+// What PhotonMaps holds: the photons, their kd-trees and the irradiance
+// precomputed at global photons (Christensen 1999), so that a final-gather
+// ray costs one nearest-neighbour lookup.
+#include "kd_tree.hpp"
+#include "photon.hpp"
+#include <photonmap/photon_maps.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace pm::detail {
+
+struct IrradiancePoint {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec3 irradiance; // W/m^2, from the global map
+};
+
+struct PhotonMapsData {
+    PhotonSettings settings;
+    PhotonMapStats stats;
+    float global_radius = 0.0f;  // world units
+    std::vector<Photon> global;
+    std::vector<Photon> caustic;
+    std::optional<KdTree> global_tree;
+    std::optional<KdTree> caustic_tree;
+    std::vector<IrradiancePoint> irradiance;
+    std::optional<KdTree> irradiance_tree;
+
+    bool has_global() const { return irradiance_tree.has_value() && irradiance_tree->size() > 0; }
+    bool has_caustic() const { return caustic_tree.has_value() && caustic_tree->size() > 0; }
+
+    // Irradiance at the nearest precomputed point on a surface facing like
+    // `normal`, within the global radius; zero when none.
+    glm::vec3 lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const;
+};
+
+} // namespace pm::detail

@@ -1,0 +1,34 @@
+#include "radiance_estimate.hpp"
+
+#include "../sampling/warps.hpp"
+
+#include <glm/geometric.hpp>
+#include <algorithm>
+#include <cmath>
+
+namespace pm::detail {
+
+glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q) {
+    thread_local std::vector<Neighbor> found;
+    const float max_r2 = q.max_radius * q.max_radius;
+    tree.knn(q.position, q.k, max_r2, found);
+    if (found.empty()) return glm::vec3(0.0f);
+    float r2 = found.size() == q.k ? found.back().distance2 : max_r2;
+    // k photons stacked on one point would give r = 0: keep the disc finite.
+    r2 = std::max(r2, max_r2 * 1e-6f);
+    const float r = std::sqrt(r2);
+    glm::vec3 sum(0.0f);
+    for (const Neighbor& nb : found) {
+        const Photon& ph = photons[nb.index];
+        if (glm::dot(ph.direction, q.normal) >= 0.0f) continue;  // arrived from behind
+        if (glm::dot(ph.normal, q.normal) < 0.5f) continue;       // another surface (corner, back face)
+        float w = 1.0f;
+        if (q.filter == EstimateFilter::cone) w = std::max(0.0f, 1.0f - std::sqrt(nb.distance2) / r);
+        sum += w * ph.power;
+    }
+    // The cone filter's weights integrate to 1/3 of the disc: divide by (1 - 2/3).
+    const float norm = q.filter == EstimateFilter::cone ? 3.0f : 1.0f;
+    return sum * (norm / (kPi * r2));
+}
+
+} // namespace pm::detail

@@ -1,0 +1,31 @@
+#pragma once
+// The method's density estimate: irradiance from the k nearest photons within
+// a maximum radius, normalised by the disc area pi r^2.
+#include "kd_tree.hpp"
+#include "photon.hpp"
+
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace pm::detail {
+
+enum class EstimateFilter {
+    box,  // METHOD.md: plain sum over pi r^2
+    cone, // Jensen's cone filter (k = 1): sharper caustics, same expectation on flat density
+};
+
+struct EstimateQuery {
+    glm::vec3 position;
+    glm::vec3 normal;      // unit, facing the side being shaded
+    std::size_t k;
+    float max_radius;      // world units
+    EstimateFilter filter = EstimateFilter::box;
+};
+
+// Irradiance E (W/m^2) at the query. Photons that arrived from behind the
+// query's surface, or lie on a surface facing another way, are rejected.
+// When fewer than k photons lie within max_radius the disc is the full
+// max_radius one, so sparse regions are not inflated; r never reaches 0.
+glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q);
+
+} // namespace pm::detail

@@ -1,0 +1,156 @@
+#include <photonmap/render.hpp>
+
+#include "camera_rays.hpp"
+#include "integrator.hpp"
+#include "../core/progress_reporter.hpp"
+#include "../core/thread_arena.hpp"
+#include <photonmap/error.hpp>
+#include <photonmap/photon_maps.hpp>
+#include <photonmap/scene.hpp>
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+namespace pm {
+
+void validate(const RenderSettings& s) {
+    if (s.width < 1 || s.width > 16384) throw SettingsError("width must be in [1, 16384]");
+    if (s.height < 1 || s.height > 16384) throw SettingsError("height must be in [1, 16384]");
+    if (s.spp < 1 || s.spp > 65536) throw SettingsError("spp must be in [1, 65536]");
+    if (s.gather_rays < 0 || s.gather_rays > 65536) throw SettingsError("gather_rays must be in [0, 65536]");
+    if (s.area_samples < 1 || s.area_samples > 4096) throw SettingsError("area_samples must be in [1, 4096]");
+    if (s.caustic_k < 1 || s.caustic_k > 10000) throw SettingsError("caustic_k must be in [1, 10000]");
+    if (!(s.caustic_radius > 0.0 && s.caustic_radius <= 1.0)) throw SettingsError("caustic_radius must be in (0, 1]");
+    if (s.glossy_samples < 1 || s.glossy_samples > 4096) throw SettingsError("glossy_samples must be in [1, 4096]");
+    if (s.max_specular_depth < 0 || s.max_specular_depth > 64)
+        throw SettingsError("max_specular_depth must be in [0, 64]");
+}
+
+namespace {
+
+constexpr int kTile = 16;
+
+detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps) {
+    const Effects& fx = scene.effects();
+    const auto& md = maps.data();
+    detail::RenderPlan p;
+    p.direct = !scene.lights().empty() && fx.light_reaches_scene.enabled;
+    p.specular = fx.specular.enabled;
+    p.caustic = md.has_caustic();
+    p.indirect = md.has_global();
+    p.photons = md.has_global();
+    p.emitted = fx.emission.enabled;
+    return p;
+}
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+} // namespace
+
+Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, const RenderSettings& settings,
+             const RenderOptions& options) {
+    validate(settings);
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    const detail::RenderPlan plan = make_plan(scene, maps);
+    const detail::Integrator integrator(scene.data(), maps.data(), settings, plan);
+    const detail::CameraRays cameras(camera, settings.width, settings.height);
+    const int w = settings.width, h = settings.height, spp = settings.spp;
+
+    Frame frame;
+    frame.width = w;
+    frame.height = h;
+    auto enable = [&](Layer l, bool on) {
+        if (on) frame.layers[std::size_t(l)].emplace(w, h);
+    };
+    enable(Layer::combined, true);
+    enable(Layer::direct, plan.direct);
+    enable(Layer::specular, plan.specular);
+    enable(Layer::caustic, plan.caustic);
+    enable(Layer::indirect, plan.indirect);
+    enable(Layer::emitted, plan.emitted);
+    enable(Layer::photons, plan.photons);
+
+    const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+    const int grid = int(std::sqrt(float(spp)));
+    const bool stratified = grid * grid == spp;
+    detail::ProgressReporter reporter(options.progress, options.cancel, "render", std::uint64_t(tiles_x) * tiles_y);
+    oneapi::tbb::enumerable_thread_specific<detail::ComponentClock> clocks;
+    std::atomic<std::uint64_t> non_finite{0};
+
+    detail::run_in_arena(options.threads, [&] {
+        oneapi::tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+            reporter.check_cancel();
+            detail::enable_flush_to_zero();
+            detail::ComponentClock& clock = clocks.local();
+            const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
+            for (int y = ty; y < std::min(h, ty + kTile); ++y) {
+                for (int x = tx; x < std::min(w, tx + kTile); ++x) {
+                    const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+                    detail::LayerSample acc;
+                    for (int s = 0; s < spp; ++s) {
+                        detail::Rng rng(settings.seed, detail::RngDomain::pixels, pixel * std::uint64_t(spp) + s);
+                        float jx = rng.uniform(), jy = rng.uniform();
+                        if (stratified) {
+                            jx = (float(s % grid) + jx) / float(grid);
+                            jy = (float(s / grid) + jy) / float(grid);
+                        }
+                        const detail::LayerSample ls = integrator.sample(cameras.ray(x + jx, y + jy), rng, clock);
+                        const glm::vec3 sum = ls.emitted + ls.direct + ls.specular + ls.caustic + ls.indirect;
+                        // Last line of defence: a non-finite sample is dropped and counted, never written.
+                        if (!finite(sum) || !finite(ls.photons)) {
+                            ++non_finite;
+                            continue;
+                        }
+                        acc.emitted += ls.emitted;
+                        acc.direct += ls.direct;
+                        acc.specular += ls.specular;
+                        acc.caustic += ls.caustic;
+                        acc.indirect += ls.indirect;
+                        acc.photons += ls.photons;
+                    }
+                    const float inv = 1.0f / float(spp);
+                    const std::size_t o = std::size_t(pixel) * 3;
+                    auto put = [&](Layer l, const glm::vec3& v) {
+                        auto& img = frame.layers[std::size_t(l)];
+                        if (!img) return;
+                        img->rgb[o] = v.x * inv;
+                        img->rgb[o + 1] = v.y * inv;
+                        img->rgb[o + 2] = v.z * inv;
+                    };
+                    put(Layer::combined, acc.emitted + acc.direct + acc.specular + acc.caustic + acc.indirect);
+                    put(Layer::direct, acc.direct);
+                    put(Layer::specular, acc.specular);
+                    put(Layer::caustic, acc.caustic);
+                    put(Layer::indirect, acc.indirect);
+                    put(Layer::emitted, acc.emitted);
+                    put(Layer::photons, acc.photons);
+                }
+            }
+            reporter.advance(1);
+        });
+    });
+    reporter.finish();
+
+    // Phase breakdown: wall time split by each component's share of CPU time.
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    detail::ComponentClock total;
+    for (const auto& c : clocks)
+        for (int i = 0; i < detail::ComponentClock::count; ++i) total.seconds[i] += c.seconds[i];
+    double cpu = 0.0;
+    for (double s : total.seconds) cpu += s;
+    const char* names[] = {"render: camera rays", "render: direct", "render: specular", "render: caustic",
+                           "render: indirect", "render: photons view"};
+    for (int i = 0; i < detail::ComponentClock::count; ++i)
+        if (total.seconds[i] > 0.0) frame.timings.push_back({names[i], cpu > 0.0 ? wall * total.seconds[i] / cpu : 0.0});
+    frame.timings.push_back({"render total", wall});
+    if (non_finite > 0)
+        frame.warnings.push_back(std::to_string(non_finite.load()) + " non-finite samples dropped");
+    return frame;
+}
+
+} // namespace pm

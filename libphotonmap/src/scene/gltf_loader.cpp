@@ -1,0 +1,436 @@
+#include "gltf_loader.hpp"
+
+#include "gltf_accessor.hpp"
+#include "material_mapping.hpp"
+#include <photonmap/error.hpp>
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace pm::detail {
+
+namespace {
+
+const std::set<std::string> kSupportedExtensions = {
+    "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_materials_transmission",
+    "KHR_materials_ior",          "KHR_materials_volume",            "KHR_materials_specular",
+    "KHR_texture_transform",      "KHR_mesh_quantization",           "KHR_materials_unlit"};
+
+constexpr int kMaxNodeDepth = 256;
+
+struct LoaderFs {
+    bool allow_files = false;
+};
+
+bool fs_file_exists(const std::string& path, void* user) {
+    return static_cast<LoaderFs*>(user)->allow_files && tinygltf::FileExists(path, nullptr);
+}
+
+std::string fs_expand(const std::string& path, void*) { return path; }
+
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    if (!static_cast<LoaderFs*>(user)->allow_files) {
+        if (err) *err += "external uri '" + path + "' refused: only self-contained input (GLB or data: URIs) is accepted\n";
+        return false;
+    }
+    return tinygltf::ReadWholeFile(out, err, path, nullptr);
+}
+
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err += "writing files is not allowed\n";
+    return false;
+}
+
+// Textures are ignored (README): skip decoding, keep the image slot empty.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                void*) {
+    return true;
+}
+
+double number(const tinygltf::Value& obj, const char* key, double fallback) {
+    if (!obj.IsObject() || !obj.Has(key)) return fallback;
+    const tinygltf::Value& v = obj.Get(key);
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+
+glm::vec3 vec3_or(const tinygltf::Value& obj, const char* key, glm::vec3 fallback) {
+    if (!obj.IsObject() || !obj.Has(key)) return fallback;
+    const tinygltf::Value& v = obj.Get(key);
+    if (!v.IsArray() || v.ArrayLen() < 3) return fallback;
+    glm::vec3 out;
+    for (int i = 0; i < 3; ++i) out[i] = v.Get(i).IsNumber() ? float(v.Get(i).GetNumberAsDouble()) : fallback[i];
+    return out;
+}
+
+const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* name) {
+    const auto it = map.find(name);
+    return it == map.end() ? nullptr : &it->second;
+}
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+glm::mat4 local_transform(const tinygltf::Node& node, const std::string& where) {
+    glm::mat4 m(1.0f);
+    if (!node.matrix.empty()) {
+        if (node.matrix.size() != 16) throw SceneError(where + ": matrix must have 16 numbers");
+        for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = float(node.matrix[std::size_t(i)]);
+    } else {
+        glm::vec3 t(0.0f), s(1.0f);
+        glm::quat q(1.0f, 0.0f, 0.0f, 0.0f);
+        if (!node.translation.empty()) {
+            if (node.translation.size() != 3) throw SceneError(where + ": translation must have 3 numbers");
+            t = {float(node.translation[0]), float(node.translation[1]), float(node.translation[2])};
+        }
+        if (!node.rotation.empty()) {
+            if (node.rotation.size() != 4) throw SceneError(where + ": rotation must have 4 numbers");
+            // glTF stores x, y, z, w; glm::quat's constructor takes w first.
+            q = glm::quat(float(node.rotation[3]), float(node.rotation[0]), float(node.rotation[1]),
+                          float(node.rotation[2]));
+            const float len = glm::length(q);
+            if (!(len > 1e-6f)) throw SceneError(where + ": rotation quaternion has zero length");
+            q = q / len;
+        }
+        if (!node.scale.empty()) {
+            if (node.scale.size() != 3) throw SceneError(where + ": scale must have 3 numbers");
+            s = {float(node.scale[0]), float(node.scale[1]), float(node.scale[2])};
+        }
+        m = glm::translate(glm::mat4(1.0f), t) * glm::mat4_cast(q) * glm::scale(glm::mat4(1.0f), s);
+    }
+    if (!finite(m)) throw SceneError(where + ": transform is not finite");
+    return m;
+}
+
+class Builder {
+public:
+    Builder(const tinygltf::Model& model, SceneData& out) : m_model(model), m_out(out) {}
+
+    void run() {
+        check_extensions();
+        map_materials();
+        std::vector<int> roots;
+        if (!m_model.scenes.empty()) {
+            int s = m_model.defaultScene >= 0 ? m_model.defaultScene : 0;
+            if (std::size_t(s) >= m_model.scenes.size())
+                throw SceneError("scene " + std::to_string(s) + " out of range (" +
+                                 std::to_string(m_model.scenes.size()) + " scenes)");
+            roots = m_model.scenes[std::size_t(s)].nodes;
+        } else {
+            // No scene: render every node that is nobody's child.
+            std::vector<bool> is_child(m_model.nodes.size(), false);
+            for (const auto& n : m_model.nodes)
+                for (int c : n.children)
+                    if (c >= 0 && std::size_t(c) < is_child.size()) is_child[std::size_t(c)] = true;
+            for (std::size_t i = 0; i < m_model.nodes.size(); ++i)
+                if (!is_child[i]) roots.push_back(int(i));
+        }
+        std::vector<bool> on_path(m_model.nodes.size(), false);
+        for (int r : roots) visit(r, glm::mat4(1.0f), on_path, 0);
+    }
+
+private:
+    void check_extensions() {
+        for (const std::string& ext : m_model.extensionsRequired)
+            if (!kSupportedExtensions.count(ext))
+                throw SceneError("required extension " + ext + " is not supported");
+        bool has_texture = false;
+        for (const auto& mat : m_model.materials)
+            has_texture |= mat.pbrMetallicRoughness.baseColorTexture.index >= 0 || mat.emissiveTexture.index >= 0 ||
+                           mat.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0 ||
+                           mat.normalTexture.index >= 0;
+        if (has_texture) m_out.warnings.push_back("textures are ignored; factors only");
+    }
+
+    void map_materials() {
+        for (std::size_t i = 0; i < m_model.materials.size(); ++i) {
+            const tinygltf::Material& src = m_model.materials[i];
+            const std::string where = "material " + std::to_string(i) + (src.name.empty() ? "" : " '" + src.name + "'");
+            GltfMaterialInput in;
+            in.name = src.name;
+            const auto& pbr = src.pbrMetallicRoughness;
+            if (pbr.baseColorFactor.size() >= 3)
+                in.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]),
+                                 float(pbr.baseColorFactor[2])};
+            in.metallic = float(pbr.metallicFactor);
+            in.roughness = float(pbr.roughnessFactor);
+            if (src.emissiveFactor.size() >= 3)
+                in.emissive = {float(src.emissiveFactor[0]), float(src.emissiveFactor[1]),
+                               float(src.emissiveFactor[2])};
+            in.double_sided = src.doubleSided;
+            if (const auto* e = extension(src.extensions, "KHR_materials_emissive_strength"))
+                in.emissive_strength = float(number(*e, "emissiveStrength", 1.0));
+            if (const auto* e = extension(src.extensions, "KHR_materials_transmission"))
+                in.transmission = float(number(*e, "transmissionFactor", 0.0));
+            if (const auto* e = extension(src.extensions, "KHR_materials_ior"))
+                in.ior = float(number(*e, "ior", 1.5));
+            if (const auto* e = extension(src.extensions, "KHR_materials_volume")) {
+                in.has_volume = true;
+                in.thickness = float(number(*e, "thicknessFactor", 0.0));
+                in.attenuation_distance = float(number(*e, "attenuationDistance", INFINITY));
+                in.attenuation_color = vec3_or(*e, "attenuationColor", glm::vec3(1.0f));
+            }
+            if (const auto* e = extension(src.extensions, "KHR_materials_specular")) {
+                in.specular_factor = float(number(*e, "specularFactor", 1.0));
+                in.specular_color = vec3_or(*e, "specularColorFactor", glm::vec3(1.0f));
+            }
+            if (in.ior == 0.0f) in.ior = 1.0f; // KHR_materials_ior: 0 is the "no refraction" special value
+            m_out.materials.push_back(map_gltf_material(in, where, m_out.warnings));
+        }
+        // The glTF default material, for primitives without one.
+        GltfMaterialInput fallback;
+        fallback.name = "glTF default";
+        m_default_material = std::uint32_t(m_out.materials.size());
+        m_out.materials.push_back(map_gltf_material(fallback, "default material", m_out.warnings));
+    }
+
+    void visit(int index, const glm::mat4& parent, std::vector<bool>& on_path, int depth) {
+        const std::string where = "node " + std::to_string(index);
+        if (index < 0 || std::size_t(index) >= m_model.nodes.size())
+            throw SceneError(where + " out of range (" + std::to_string(m_model.nodes.size()) + " nodes)");
+        if (on_path[std::size_t(index)]) throw SceneError(where + ": node hierarchy has a cycle");
+        if (depth > kMaxNodeDepth) throw SceneError(where + ": node hierarchy deeper than " + std::to_string(kMaxNodeDepth));
+        const tinygltf::Node& node = m_model.nodes[std::size_t(index)];
+        const std::string named = where + (node.name.empty() ? "" : " '" + node.name + "'");
+        const glm::mat4 world = parent * local_transform(node, named);
+
+        if (node.mesh >= 0) add_mesh(node.mesh, world, named);
+        else if (node.mesh < -1) throw SceneError(named + ": mesh " + std::to_string(node.mesh) + " out of range");
+        if (node.camera >= 0) add_camera(node.camera, world, named);
+        if (const auto* e = extension(node.extensions, "KHR_lights_punctual")) add_light(*e, world, named);
+
+        on_path[std::size_t(index)] = true;
+        for (int child : node.children) visit(child, world, on_path, depth + 1);
+        on_path[std::size_t(index)] = false;
+    }
+
+    void add_mesh(int mesh_index, const glm::mat4& world, const std::string& node_where) {
+        if (std::size_t(mesh_index) >= m_model.meshes.size())
+            throw SceneError(node_where + ": mesh " + std::to_string(mesh_index) + " out of range (" +
+                             std::to_string(m_model.meshes.size()) + " meshes)");
+        const tinygltf::Mesh& mesh = m_model.meshes[std::size_t(mesh_index)];
+        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
+        const bool flip_winding = glm::determinant(glm::mat3(world)) < 0.0f;
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const tinygltf::Primitive& prim = mesh.primitives[p];
+            const std::string where = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(p);
+            const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                if (mode < 0 || mode > 6) throw SceneError(where + ": invalid mode " + std::to_string(mode));
+                m_out.warnings.push_back(where + ": points and lines are not rendered");
+                continue;
+            }
+            const auto pos_it = prim.attributes.find("POSITION");
+            if (pos_it == prim.attributes.end()) {
+                m_out.warnings.push_back(where + ": no POSITION attribute; skipped");
+                continue;
+            }
+            std::vector<glm::vec3> positions = read_vec3_accessor(m_model, pos_it->second, where);
+            std::vector<glm::vec3> normals;
+            if (const auto n_it = prim.attributes.find("NORMAL"); n_it != prim.attributes.end()) {
+                normals = read_vec3_accessor(m_model, n_it->second, where);
+                if (normals.size() != positions.size())
+                    throw SceneError(where + ": NORMAL accessor " + std::to_string(n_it->second) + " has " +
+                                     std::to_string(normals.size()) + " elements, POSITION has " +
+                                     std::to_string(positions.size()));
+            }
+            std::vector<std::uint32_t> raw;
+            if (prim.indices >= 0) raw = read_index_accessor(m_model, prim.indices, where);
+            else {
+                raw.resize(positions.size());
+                for (std::size_t i = 0; i < raw.size(); ++i) raw[i] = std::uint32_t(i);
+            }
+            for (std::size_t i = 0; i < raw.size(); ++i)
+                if (raw[i] >= positions.size())
+                    throw SceneError(where + ": accessor " + std::to_string(prim.indices) + " index " +
+                                     std::to_string(i) + " = " + std::to_string(raw[i]) + " out of range (" +
+                                     std::to_string(positions.size()) + " vertices)");
+            std::vector<std::uint32_t> tris = triangulate(raw, mode);
+            if (prim.material >= int(m_out.materials.size()) - 1 || prim.material < -1)
+                throw SceneError(where + ": material " + std::to_string(prim.material) + " out of range");
+
+            TriangleMesh out;
+            out.name = where + " (" + node_where + ")";
+            out.material = prim.material >= 0 ? std::uint32_t(prim.material) : m_default_material;
+            out.positions.reserve(positions.size() + 1);
+            for (const glm::vec3& v : positions) {
+                const glm::vec3 w = glm::vec3(world * glm::vec4(v, 1.0f));
+                if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z) ||
+                    std::abs(w.x) > 1e18f || std::abs(w.y) > 1e18f || std::abs(w.z) > 1e18f)
+                    throw SceneError(where + ": a transformed position is not finite or too large");
+                out.positions.push_back(w);
+            }
+            if (!normals.empty()) {
+                out.normals.reserve(normals.size());
+                for (const glm::vec3& n : normals) {
+                    glm::vec3 w = normal_matrix * n;
+                    const float len = glm::length(w);
+                    out.normals.push_back(len > 1e-20f && std::isfinite(len) ? w / len : glm::vec3(0.0f));
+                }
+            }
+            // Drop degenerate triangles: they have no normal and would only add NaNs.
+            std::size_t dropped = 0;
+            for (std::size_t t = 0; t + 2 < tris.size(); t += 3) {
+                std::uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
+                if (flip_winding) std::swap(b, c);
+                const glm::vec3 ng = glm::cross(out.positions[b] - out.positions[a], out.positions[c] - out.positions[a]);
+                const float len = glm::length(ng);
+                if (!(len > 0.0f) || !std::isfinite(len)) {
+                    ++dropped;
+                    continue;
+                }
+                out.indices.insert(out.indices.end(), {a, b, c});
+            }
+            if (dropped > 0)
+                m_out.warnings.push_back(where + ": " + std::to_string(dropped) + " degenerate triangle(s) dropped");
+            if (out.indices.empty()) {
+                if (dropped > 0) throw SceneError(where + ": every triangle is degenerate (zero area)");
+                continue;
+            }
+            out.positions.push_back(glm::vec3(0.0f)); // padding Embree may read
+            m_out.meshes.push_back(std::move(out));
+        }
+    }
+
+    static std::vector<std::uint32_t> triangulate(const std::vector<std::uint32_t>& idx, int mode) {
+        std::vector<std::uint32_t> out;
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            out.assign(idx.begin(), idx.begin() + std::ptrdiff_t(idx.size() / 3 * 3));
+        } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (std::size_t i = 2; i < idx.size(); ++i) {
+                if (i % 2 == 0) out.insert(out.end(), {idx[i - 2], idx[i - 1], idx[i]});
+                else out.insert(out.end(), {idx[i - 1], idx[i - 2], idx[i]});
+            }
+        } else {
+            for (std::size_t i = 2; i < idx.size(); ++i) out.insert(out.end(), {idx[0], idx[i - 1], idx[i]});
+        }
+        return out;
+    }
+
+    void add_camera(int index, const glm::mat4& world, const std::string& where) {
+        if (std::size_t(index) >= m_model.cameras.size())
+            throw SceneError(where + ": camera " + std::to_string(index) + " out of range (" +
+                             std::to_string(m_model.cameras.size()) + " cameras)");
+        const tinygltf::Camera& cam = m_model.cameras[std::size_t(index)];
+        if (cam.type != "perspective") {
+            m_out.warnings.push_back(where + ": camera " + std::to_string(index) + " is " + cam.type +
+                                     "; only perspective cameras are used");
+            return;
+        }
+        const float yfov = float(cam.perspective.yfov);
+        if (!(yfov > 0.0f && yfov < 3.14159f))
+            throw SceneError(where + ": camera " + std::to_string(index) + " yfov " + std::to_string(yfov) +
+                             " outside (0, pi)");
+        const glm::vec3 eye(world * glm::vec4(0, 0, 0, 1));
+        const glm::vec3 fwd(world * glm::vec4(0, 0, -1, 0));
+        const glm::vec3 up(world * glm::vec4(0, 1, 0, 0));
+        try {
+            Camera c = Camera::look_at(eye, eye + fwd, up, yfov);
+            c.name = cam.name;
+            m_out.cameras.push_back(c);
+        } catch (const Error& e) {
+            throw SceneError(where + ": camera " + std::to_string(index) + ": " + e.what());
+        }
+    }
+
+    void add_light(const tinygltf::Value& ext, const glm::mat4& world, const std::string& where) {
+        const int index = int(number(ext, "light", -1));
+        if (index < 0 || std::size_t(index) >= m_model.lights.size())
+            throw SceneError(where + ": KHR_lights_punctual light " + std::to_string(index) + " out of range (" +
+                             std::to_string(m_model.lights.size()) + " lights)");
+        const tinygltf::Light& src = m_model.lights[std::size_t(index)];
+        const std::string lw = where + ": light " + std::to_string(index);
+        Light light;
+        light.name = src.name.empty() ? "light " + std::to_string(index) : src.name;
+        glm::vec3 color(1.0f);
+        if (src.color.size() >= 3) color = {float(src.color[0]), float(src.color[1]), float(src.color[2])};
+        const float intensity = float(src.intensity);
+        if (!std::isfinite(intensity) || intensity < 0.0f || !std::isfinite(color.x + color.y + color.z) ||
+            color.x < 0.0f || color.y < 0.0f || color.z < 0.0f)
+            throw SceneError(lw + ": colour and intensity must be finite and non-negative");
+        light.intensity = color * intensity;
+        light.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
+        const glm::vec3 dir(world * glm::vec4(0, 0, -1, 0));
+        if (glm::length(dir) > 0.0f) light.direction = glm::normalize(dir);
+        if (src.type == "point") light.type = LightType::point;
+        else if (src.type == "directional") light.type = LightType::directional;
+        else if (src.type == "spot") {
+            light.type = LightType::spot;
+            const double inner = src.spot.innerConeAngle, outer = src.spot.outerConeAngle;
+            if (!(inner >= 0.0 && outer > 0.0 && inner < outer && outer <= 1.5707964))
+                throw SceneError(lw + ": spot cone angles must satisfy 0 <= inner < outer <= pi/2");
+            light.cos_inner = float(std::cos(inner));
+            light.cos_outer = float(std::cos(outer));
+        } else throw SceneError(lw + ": unknown light type '" + src.type + "'");
+        if (src.range > 0.0) m_out.warnings.push_back(lw + ": range is ignored (physical inverse-square falloff)");
+        if (light.intensity == glm::vec3(0.0f)) {
+            m_out.warnings.push_back(lw + ": zero intensity; ignored");
+            return;
+        }
+        m_out.lights.push_back(light);
+    }
+
+    const tinygltf::Model& m_model;
+    SceneData& m_out;
+    std::uint32_t m_default_material = 0;
+};
+
+bool is_glb(std::span<const unsigned char> bytes) {
+    return bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' && bytes[3] == 'F';
+}
+
+} // namespace
+
+std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const LoadOptions& options,
+                                     const std::filesystem::path& base_dir) {
+    const std::string& source = options.source_name;
+    if (bytes.empty()) throw SceneError(source + ": empty input");
+    if (bytes.size() > (std::size_t(1) << 31)) throw SceneError(source + ": input larger than 2 GiB");
+
+    LoaderFs fs_state{options.allow_external_files};
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(skip_image, nullptr);
+    loader.SetFsCallbacks(tinygltf::FsCallbacks{fs_file_exists, fs_expand, fs_read, fs_write, &fs_state});
+
+    tinygltf::Model model;
+    std::string err, warn;
+    bool ok = false;
+    const std::string base = base_dir.empty() ? std::string() : base_dir.string();
+    try {
+        if (is_glb(bytes))
+            ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base);
+        else
+            ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                            unsigned(bytes.size()), base);
+    } catch (const std::exception& e) {
+        throw SceneError(source + ": glTF parse error: " + e.what());
+    }
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+        throw SceneError(source + ": " + (err.empty() ? std::string("not a valid glTF/GLB file") : err));
+    }
+
+    auto data = std::make_unique<SceneData>();
+    data->source = source;
+    try {
+        Builder(model, *data).run();
+    } catch (const SceneError& e) {
+        throw SceneError(source + ": " + e.what());
+    }
+    return data;
+}
+
+} // namespace pm::detail

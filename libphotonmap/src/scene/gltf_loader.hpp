@@ -1,0 +1,13 @@
+#pragma once
+// The one user of tinygltf: glTF / GLB bytes to SceneData (before finalize).
+#include "scene_data.hpp"
+#include <filesystem>
+#include <memory>
+#include <span>
+
+namespace pm::detail {
+
+std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const LoadOptions& options,
+                                     const std::filesystem::path& base_dir);
+
+} // namespace pm::detail

@@ -1,0 +1,109 @@
+#include "light_sampling.hpp"
+
+#include "../geometry/ray_offset.hpp"
+#include "../sampling/warps.hpp"
+
+#include <glm/geometric.hpp>
+#include <cmath>
+#include <limits>
+
+namespace pm::detail {
+
+namespace {
+
+struct AreaPoint {
+    glm::vec3 p;
+    glm::vec3 n; // unit geometric normal of the front (CCW) side
+};
+
+AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2 u, float u_tri) {
+    const Light& l = scene.lights[light];
+    const TriangleMesh& mesh = scene.meshes[l.mesh];
+    const std::size_t t = scene.area_samplers[light].triangles.sample(u_tri);
+    const glm::vec3& a = mesh.positions[mesh.indices[3 * t]];
+    const glm::vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
+    const glm::vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
+    const glm::vec2 bary = square_to_triangle(u);
+    return {a + bary.x * (b - a) + bary.y * (c - a), glm::normalize(glm::cross(b - a, c - a))};
+}
+
+} // namespace
+
+float spot_falloff(const Light& l, float cos_angle) {
+    if (cos_angle >= l.cos_inner) return 1.0f;
+    if (cos_angle <= l.cos_outer) return 0.0f;
+    const float x = (cos_angle - l.cos_outer) / std::max(1e-6f, l.cos_inner - l.cos_outer);
+    return x * x;
+}
+
+EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng) {
+    const Light& l = scene.lights[light];
+    switch (l.type) {
+    case LightType::point: return {l.position, sample_sphere_rejection(rng)};
+    case LightType::spot: {
+        const Frame3 frame(l.direction);
+        for (;;) {
+            const glm::vec3 local = square_to_uniform_cone({rng.uniform(), rng.uniform()}, l.cos_outer);
+            if (rng.uniform() < spot_falloff(l, local.z)) return {l.position, frame.to_world(local)};
+        }
+    }
+    case LightType::directional: {
+        const float radius = 0.5f * scene.bounds.diagonal() * 1.001f;
+        const Frame3 frame(l.direction);
+        const glm::vec2 d = square_to_disk({rng.uniform(), rng.uniform()}) * radius;
+        const glm::vec3 origin = scene.bounds.center() - l.direction * (radius * 1.01f) + frame.s * d.x + frame.t * d.y;
+        return {origin, l.direction};
+    }
+    case LightType::area: {
+        const float u_tri = rng.uniform();
+        const float u1 = rng.uniform(), u2 = rng.uniform();
+        AreaPoint ap = sample_area_point(scene, light, {u1, u2}, u_tri);
+        const bool two_sided = scene.materials[scene.meshes[l.mesh].material].double_sided;
+        if (two_sided && rng.uniform() < 0.5f) ap.n = -ap.n;
+        const glm::vec3 dir = Frame3(ap.n).to_world(square_to_cosine_hemisphere({rng.uniform(), rng.uniform()}));
+        return {offset_ray_origin(ap.p, ap.n), glm::normalize(dir)};
+    }
+    }
+    return {l.position, {0, 0, 1}};
+}
+
+DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm::vec3& p, glm::vec3 u) {
+    const Light& l = scene.lights[light];
+    DirectSample s;
+    switch (l.type) {
+    case LightType::point:
+    case LightType::spot: {
+        const glm::vec3 d = l.position - p;
+        const float d2 = glm::dot(d, d);
+        if (!(d2 > 0.0f)) return s;
+        s.distance = std::sqrt(d2);
+        s.wi = d / s.distance;
+        const float falloff = l.type == LightType::spot ? spot_falloff(l, glm::dot(-s.wi, l.direction)) : 1.0f;
+        s.irradiance = l.intensity * (falloff / d2);
+        return s;
+    }
+    case LightType::directional:
+        s.wi = -l.direction;
+        s.distance = std::numeric_limits<float>::infinity();
+        s.irradiance = l.intensity;
+        return s;
+    case LightType::area: {
+        AreaPoint ap = sample_area_point(scene, light, {u.x, u.y}, u.z);
+        const glm::vec3 d = ap.p - p;
+        const float d2 = glm::dot(d, d);
+        if (!(d2 > 0.0f)) return s;
+        s.distance = std::sqrt(d2);
+        s.wi = d / s.distance;
+        float cos_l = -glm::dot(s.wi, ap.n);
+        const bool two_sided = scene.materials[scene.meshes[l.mesh].material].double_sided;
+        if (two_sided) cos_l = std::abs(cos_l);
+        if (cos_l <= 0.0f) return s;
+        // Uniform by area: pdf_area = 1 / A, so E = L cos_l A / d^2 (times cos at p by the caller).
+        s.irradiance = l.intensity * (cos_l * l.area / d2);
+        return s;
+    }
+    }
+    return s;
+}
+
+} // namespace pm::detail

@@ -1,0 +1,37 @@
+#pragma once
+// Sampling the scene's lights: photon emission (first pass) and shadow-ray
+// samples for direct illumination (second pass).
+#include "scene_data.hpp"
+#include "../sampling/rng.hpp"
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace pm::detail {
+
+// A photon leaving a light. Its power is the caller's share of the light's power.
+struct EmittedRay {
+    glm::vec3 origin;
+    glm::vec3 dir;
+};
+
+// Point: METHOD.md's rejection sampler over the sphere. Spot: uniform in the
+// outer cone, accepted with the glTF falloff (so every photon carries equal
+// power). Directional: uniform over a disk covering the scene's bounding
+// sphere. Area: uniform point by area, cosine direction about the front.
+EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng);
+
+// One shadow-ray sample towards a light from point p.
+struct DirectSample {
+    glm::vec3 wi{0.0f};        // unit, from p towards the light
+    float distance = 0.0f;     // to the light sample (infinity for directional)
+    glm::vec3 irradiance{0.0f}; // E at p from this sample if unoccluded, before the cos at p
+};
+
+// u.xy picks the point on an area light (stratify it), u.z the triangle.
+DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm::vec3& p, glm::vec3 u);
+
+// glTF spot falloff in [0, 1] for the cosine between the axis and a direction.
+float spot_falloff(const Light& light, float cos_angle);
+
+} // namespace pm::detail

@@ -1,0 +1,93 @@
+#include "material_mapping.hpp"
+
+#include <glm/common.hpp>
+#include <glm/exponential.hpp>
+#include <algorithm>
+#include <cmath>
+
+namespace pm::detail {
+
+namespace {
+
+float clamp_warn(float v, float lo, float hi, const std::string& what, std::vector<std::string>& w) {
+    if (!std::isfinite(v)) {
+        w.push_back(what + " is not finite; using " + std::to_string(lo));
+        return lo;
+    }
+    if (v < lo || v > hi) {
+        w.push_back(what + " = " + std::to_string(v) + " clamped to [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "]");
+        return std::clamp(v, lo, hi);
+    }
+    return v;
+}
+
+glm::vec3 clamp_warn(glm::vec3 v, float lo, float hi, const std::string& what, std::vector<std::string>& w) {
+    bool reported = false;
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(v[i]) || v[i] < lo || v[i] > hi) {
+            if (!reported) w.push_back(what + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                       "]; clamped");
+            reported = true;
+            v[i] = std::isfinite(v[i]) ? std::clamp(v[i], lo, hi) : lo;
+        }
+    }
+    return v;
+}
+
+} // namespace
+
+Material map_gltf_material(const GltfMaterialInput& in, const std::string& where,
+                           std::vector<std::string>& warnings) {
+    const glm::vec3 color = clamp_warn(in.base_color, 0.0f, 1.0f, where + ": baseColorFactor", warnings);
+    const float metallic = clamp_warn(in.metallic, 0.0f, 1.0f, where + ": metallicFactor", warnings);
+    const float roughness = clamp_warn(in.roughness, 0.0f, 1.0f, where + ": roughnessFactor", warnings);
+    const float transmission = clamp_warn(in.transmission, 0.0f, 1.0f, where + ": transmissionFactor", warnings);
+    const float ior = clamp_warn(in.ior, 1.0f, 10.0f, where + ": ior", warnings);
+    const float spec_factor = clamp_warn(in.specular_factor, 0.0f, 1.0f, where + ": specularFactor", warnings);
+    const glm::vec3 spec_color =
+        clamp_warn(in.specular_color, 0.0f, 1.0f, where + ": specularColorFactor", warnings);
+
+    Material m;
+    m.name = in.name;
+    m.roughness = roughness;
+    m.ior = ior;
+    m.double_sided = in.double_sided;
+
+    // Reflectance at normal incidence of the dielectric base layer, as
+    // KHR_materials_specular defines it; specularFactor 0 leaves pure Lambert.
+    const float f0_ior = ((ior - 1.0f) / (ior + 1.0f)) * ((ior - 1.0f) / (ior + 1.0f));
+    const glm::vec3 f0 = glm::min(glm::vec3(f0_ior) * spec_color, glm::vec3(1.0f)) * spec_factor;
+
+    const float dielectric = 1.0f - metallic;
+    const float opaque = dielectric * (1.0f - transmission);
+    m.specular = metallic * color + opaque * f0;
+    m.diffuse = opaque * (1.0f - f0) * color;
+    // Fresnel of the transmissive part is exact and angle-dependent, so it is
+    // applied at each hit rather than folded into s here.
+    m.transmission = dielectric * transmission * color;
+
+    m.thin_walled = !(in.has_volume && in.thickness > 0.0f);
+    if (!m.thin_walled && std::isfinite(in.attenuation_distance) && in.attenuation_distance > 0.0f) {
+        const glm::vec3 ac = glm::clamp(in.attenuation_color, glm::vec3(1e-6f), glm::vec3(1.0f));
+        m.sigma_a = -glm::log(ac) / in.attenuation_distance;
+    }
+    if (m.is_transmissive() && roughness >= kSmoothRoughness)
+        warnings.push_back(where + ": rough transmission is rendered as smooth refraction");
+
+    const float strength = clamp_warn(in.emissive_strength, 0.0f, 1e9f, where + ": emissiveStrength", warnings);
+    m.emission = clamp_warn(in.emissive, 0.0f, 1.0f, where + ": emissiveFactor", warnings) * strength;
+
+    // Guard the method's invariant d + s + t <= 1 per channel against rounding.
+    for (int c = 0; c < 3; ++c) {
+        const float sum = m.diffuse[c] + m.specular[c] + m.transmission[c];
+        if (sum > 1.0f) {
+            m.diffuse[c] /= sum;
+            m.specular[c] /= sum;
+            m.transmission[c] /= sum;
+        }
+    }
+    return m;
+}
+
+} // namespace pm::detail

@@ -1,0 +1,180 @@
+#include "scene_data.hpp"
+
+#include "effects_analysis.hpp"
+#include "gltf_loader.hpp"
+#include "../sampling/warps.hpp"
+#include <photonmap/error.hpp>
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+
+namespace pm {
+
+float Bounds::diagonal() const { return glm::length(hi - lo); }
+glm::vec3 Bounds::center() const { return 0.5f * (lo + hi); }
+
+std::string to_string(LightType t) {
+    switch (t) {
+    case LightType::point: return "point";
+    case LightType::spot: return "spot";
+    case LightType::directional: return "directional";
+    case LightType::area: return "area";
+    }
+    return "unknown";
+}
+
+Camera Camera::look_at(const glm::vec3& eye, const glm::vec3& target, const glm::vec3& up, float yfov) {
+    for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(eye[i]) || !std::isfinite(target[i]) || !std::isfinite(up[i]))
+            throw SettingsError("camera: eye, target and up must be finite");
+    if (!(yfov > 0.0f && yfov < 3.14159f)) throw SettingsError("camera: yfov must be in (0, pi) radians");
+    const glm::vec3 fwd = target - eye;
+    if (!(glm::length(fwd) > 0.0f)) throw SettingsError("camera: eye and target coincide");
+    Camera c;
+    c.eye = eye;
+    c.forward = glm::normalize(fwd);
+    const glm::vec3 side = glm::cross(c.forward, up);
+    if (!(glm::length(side) > 1e-6f * std::max(1.0f, glm::length(up))))
+        throw SettingsError("camera: up is parallel to the view direction");
+    c.up = glm::normalize(glm::cross(glm::normalize(side), c.forward));
+    c.yfov = yfov;
+    return c;
+}
+
+namespace detail {
+
+namespace {
+
+Camera default_camera(const Bounds& b) {
+    // Look at the scene from +Z so that its bounding sphere fills the view.
+    const float radius = std::max(0.5f * b.diagonal(), 1e-6f);
+    const float yfov = 0.8f;
+    const glm::vec3 eye = b.center() + glm::vec3(0.0f, 0.0f, radius / std::sin(0.5f * yfov) * 1.05f);
+    Camera c = Camera::look_at(eye, b.center(), glm::vec3(0, 1, 0), yfov);
+    c.name = "default";
+    return c;
+}
+
+// Every mesh with an emissive material becomes one area light, sampled by triangle area.
+void add_area_lights(SceneData& d) {
+    d.area_samplers.resize(d.lights.size());
+    for (std::size_t m = 0; m < d.meshes.size(); ++m) {
+        const TriangleMesh& mesh = d.meshes[m];
+        const Material& mat = d.materials[mesh.material];
+        if (!mat.is_emissive()) continue;
+        std::vector<double> areas(mesh.triangle_count());
+        double total = 0.0;
+        for (std::size_t t = 0; t < areas.size(); ++t) {
+            const glm::vec3& a = mesh.positions[mesh.indices[3 * t]];
+            const glm::vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
+            const glm::vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
+            areas[t] = 0.5 * double(glm::length(glm::cross(b - a, c - a)));
+            total += areas[t];
+        }
+        if (!(total > 0.0)) continue;
+        Light l;
+        l.type = LightType::area;
+        l.name = mesh.name;
+        l.mesh = std::uint32_t(m);
+        l.area = float(total);
+        l.intensity = mat.emission;
+        d.lights.push_back(l);
+        d.area_samplers.push_back(AreaLightSampler{Distribution1D(areas)});
+    }
+}
+
+} // namespace
+
+void finalize_scene(SceneData& d) {
+    // Bounds over all geometry (and punctual light positions, so that lights
+    // outside the geometry still lie inside the scene's extent).
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const TriangleMesh& m : d.meshes) {
+        for (std::size_t i = 0; i < m.vertex_count(); ++i) {
+            lo = glm::min(lo, m.positions[i]);
+            hi = glm::max(hi, m.positions[i]);
+        }
+        d.triangles += m.triangle_count();
+    }
+    if (d.meshes.empty()) {
+        lo = glm::vec3(-1.0f);
+        hi = glm::vec3(1.0f);
+        d.warnings.push_back("the scene has no geometry");
+    }
+    d.bounds = {lo, hi};
+
+    add_area_lights(d);
+    const float radius = std::max(0.5f * d.bounds.diagonal(), 1e-30f);
+    for (std::size_t i = 0; i < d.lights.size(); ++i) {
+        Light& l = d.lights[i];
+        switch (l.type) {
+        case LightType::point: l.power = 4.0f * kPi * l.intensity; break;
+        case LightType::spot:
+            // Integral of the glTF smooth falloff over the cone, exactly.
+            l.power = 2.0f * kPi * l.intensity * ((l.cos_inner - l.cos_outer) / 3.0f + (1.0f - l.cos_inner));
+            break;
+        case LightType::directional: l.power = l.intensity * kPi * radius * radius; break;
+        case LightType::area: {
+            const float sides = d.materials[d.meshes[l.mesh].material].double_sided ? 2.0f : 1.0f;
+            l.power = l.intensity * kPi * l.area * sides;
+            break;
+        }
+        }
+    }
+    if (d.lights.empty()) d.warnings.push_back("the scene has no lights: every image will be black");
+    if (d.cameras.empty()) d.cameras.push_back(default_camera(d.bounds));
+
+    d.bvh = std::make_unique<EmbreeScene>(d.meshes);
+    d.bytes = d.bvh->bytes();
+    for (const TriangleMesh& m : d.meshes)
+        d.bytes += m.positions.size() * sizeof(glm::vec3) + m.normals.size() * sizeof(glm::vec3) +
+                   m.indices.size() * sizeof(std::uint32_t);
+    d.effects = analyse_effects(d);
+}
+
+} // namespace detail
+
+std::shared_ptr<const Scene> Scene::load(const std::filesystem::path& file, const LoadOptions& options) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw SceneError(file.string() + ": cannot open file");
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    LoadOptions o = options;
+    if (o.source_name == LoadOptions{}.source_name) o.source_name = file.string();
+    return load_from_memory(bytes, o, file.parent_path());
+}
+
+std::shared_ptr<const Scene> Scene::load_from_memory(std::span<const unsigned char> bytes, const LoadOptions& options,
+                                                     const std::filesystem::path& base_dir) {
+    auto data = detail::load_gltf(bytes, options, base_dir);
+    try {
+        detail::finalize_scene(*data);
+    } catch (const SceneError&) {
+        throw;
+    } catch (const Error& e) {
+        throw SceneError(options.source_name + ": " + e.what());
+    }
+    return std::make_shared<const Scene>(std::move(data));
+}
+
+Scene::Scene(std::unique_ptr<detail::SceneData> data) : m_data(std::move(data)) {}
+Scene::~Scene() = default;
+
+const std::vector<Camera>& Scene::cameras() const { return m_data->cameras; }
+Camera Scene::camera(std::size_t index) const {
+    if (index >= m_data->cameras.size())
+        throw SettingsError("camera " + std::to_string(index) + " out of range (" +
+                            std::to_string(m_data->cameras.size()) + " cameras)");
+    return m_data->cameras[index];
+}
+const std::vector<Material>& Scene::materials() const { return m_data->materials; }
+const std::vector<Light>& Scene::lights() const { return m_data->lights; }
+const Effects& Scene::effects() const { return m_data->effects; }
+const Bounds& Scene::bounds() const { return m_data->bounds; }
+std::size_t Scene::triangle_count() const { return m_data->triangles; }
+std::size_t Scene::bytes() const { return m_data->bytes; }
+const std::vector<std::string>& Scene::warnings() const { return m_data->warnings; }
+
+} // namespace pm

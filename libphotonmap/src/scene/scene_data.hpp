@@ -1,0 +1,49 @@
+#pragma once
+// The loader's output and everything the passes read: world-space meshes,
+// materials, lights (with their samplers), cameras, bounds and the BVH.
+#include "../geometry/embree_scene.hpp"
+#include "../sampling/distribution.hpp"
+#include <photonmap/scene.hpp>
+
+#include <glm/vec3.hpp>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pm::detail {
+
+struct TriangleMesh {
+    std::string name;               // "mesh 3 primitive 0 (node 'floor')"
+    std::vector<glm::vec3> positions; // world space; one spare element pads for Embree
+    std::vector<glm::vec3> normals;   // world space, unit, one per vertex
+    std::vector<std::uint32_t> indices; // 3 per triangle
+    std::uint32_t material = 0;
+    std::size_t triangle_count() const { return indices.size() / 3; }
+    std::size_t vertex_count() const { return normals.size(); }
+};
+
+// Per area light: pick an emitting triangle with probability by area.
+struct AreaLightSampler {
+    Distribution1D triangles;
+};
+
+struct SceneData {
+    std::string source;
+    std::vector<TriangleMesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Light> lights;
+    std::vector<AreaLightSampler> area_samplers; // parallel to lights (empty for non-area)
+    std::vector<Camera> cameras;
+    std::vector<std::string> warnings;
+    Bounds bounds;
+    Effects effects;
+    std::unique_ptr<EmbreeScene> bvh;
+    std::size_t triangles = 0;
+    std::size_t bytes = 0;
+};
+
+// Fills lights' power and area samplers, builds the BVH, analyses effects.
+void finalize_scene(SceneData& data);
+
+} // namespace pm::detail
