@@ -1,0 +1,28 @@
+"""Client library and CLI for photonmapd, the photon-mapping render service.
+
+    from photonmap_client import Client
+    c = Client("http://127.0.0.1:8080")
+    up = c.upload_scene("cornell-glass.gltf", global_photons=20_000, caustic_photons=50_000)
+    c.wait_ready(up.id)
+    c.frame(up.id, width=64, height=64).save("out.png")
+
+Standard library only. The HTTP contract is docs/api.md of the photonmap repository.
+"""
+
+__version__ = "0.1.0"
+
+from .errors import (ApiError, BadRequest, BuildFailed, BuildTimeout, Conflict,  # noqa: E402
+                     InternalError, InvalidScene, MethodNotAllowed, NotFound, NotReady,
+                     PayloadTooLarge, PhotonmapError, QueueFull, ServerUnreachable,
+                     UnsupportedMediaType)
+from .client import (DEFAULT_SERVER, LAYERS, PHOTON_SETTINGS, RENDER_SETTINGS, Client,  # noqa: E402
+                     Frame, Upload, parse_metrics, parse_server_timing)
+from .camera_path import orbit_poses, path_body_from_json  # noqa: E402
+
+__all__ = [
+    "Client", "Frame", "Upload", "DEFAULT_SERVER", "LAYERS", "PHOTON_SETTINGS", "RENDER_SETTINGS",
+    "parse_metrics", "parse_server_timing", "orbit_poses", "path_body_from_json",
+    "PhotonmapError", "ServerUnreachable", "BuildFailed", "BuildTimeout", "ApiError", "BadRequest",
+    "NotFound", "MethodNotAllowed", "Conflict", "PayloadTooLarge", "UnsupportedMediaType",
+    "InvalidScene", "QueueFull", "NotReady", "InternalError",
+]
