@@ -23,8 +23,9 @@ struct PhotonSettings {
     // Maximum gather radius of the global estimate, as a fraction of the
     // scene's bounding-box diagonal (so results do not depend on scene scale).
     double global_radius = 0.06;
-    // Irradiance is precomputed at every n-th global photon (Christensen 1999).
-    int irradiance_stride = 1;
+    // Irradiance is precomputed at every n-th global photon (Christensen 1999
+    // uses every 4th): 4x less precompute, a smaller lookup tree, same image.
+    int irradiance_stride = 4;
     std::uint64_t seed = 1;
     Toggle caustics = Toggle::automatic;
     Toggle global_map = Toggle::automatic;
@@ -34,12 +35,14 @@ struct PhotonSettings {
 struct RenderSettings {
     int width = 512;
     int height = 512;
-    // Jittered, stratified camera samples per pixel.
-    int spp = 4;
+    // Jittered, stratified camera samples per pixel. Many camera samples with
+    // few gather rays each beat few samples with many gather rays: edges and
+    // the light's outline dominate the error (see README "Accuracy vs time").
+    int spp = 16;
     // Final-gather rays per camera sample at the first diffuse hit.
-    int gather_rays = 32;
+    int gather_rays = 4;
     // Shadow rays per area light per camera sample.
-    int area_samples = 2;
+    int area_samples = 1;
     // Nearest caustic photons in the caustic radiance estimate.
     int caustic_k = 64;
     // Maximum caustic gather radius, as a fraction of the bounding-box diagonal.

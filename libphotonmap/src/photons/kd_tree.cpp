@@ -5,6 +5,8 @@
 #include <flann/util/matrix.h>
 #include <flann/util/result_set.h>
 
+#include <algorithm>
+
 namespace pm::detail {
 
 using FlannTree = flann::KDTreeSingleIndex<flann::L2_Simple<float>>;
@@ -35,20 +37,57 @@ KdTree::~KdTree() = default;
 KdTree::KdTree(KdTree&&) noexcept = default;
 KdTree& KdTree::operator=(KdTree&&) noexcept = default;
 
-void KdTree::knn(const glm::vec3& query, std::size_t k, float max_distance2, std::vector<Neighbor>& out) const {
+namespace {
+
+// Bounded k-nearest result set writing straight into the caller's reused
+// vector: a max-heap on distance, so no allocation and no copy per query.
+class BoundedKnn final : public flann::ResultSet<float> {
+public:
+    BoundedKnn(std::vector<Neighbor>& out, std::size_t k, float max_distance2)
+        : m_out(out), m_k(k), m_worst(max_distance2) {}
+    bool full() const override { return m_out.size() == m_k; }
+    float worstDist() const override { return m_worst; }
+    void addPoint(float dist, std::size_t index) override {
+        if (dist >= m_worst) return;
+        if (m_out.size() < m_k) {
+            // Fill unordered; heapify once when full.
+            m_out.push_back({std::uint32_t(index), dist});
+            if (m_out.size() == m_k) {
+                std::make_heap(m_out.begin(), m_out.end(), farther);
+                m_worst = m_out.front().distance2;
+            }
+            return;
+        }
+        std::pop_heap(m_out.begin(), m_out.end(), farther);
+        m_out.back() = {std::uint32_t(index), dist};
+        std::push_heap(m_out.begin(), m_out.end(), farther);
+        m_worst = m_out.front().distance2;
+    }
+
+private:
+    static bool farther(const Neighbor& a, const Neighbor& b) {
+        return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
+    }
+    std::vector<Neighbor>& m_out;
+    std::size_t m_k;
+    float m_worst;
+};
+
+} // namespace
+
+void KdTree::knn(const glm::vec3& query, std::size_t k, float max_distance2, std::vector<Neighbor>& out,
+                 bool sorted) const {
     out.clear();
     if (!m_impl->tree || k == 0 || !(max_distance2 > 0.0f)) return;
-    thread_local std::vector<std::size_t> indices;
-    thread_local std::vector<float> dists;
-    flann::KNNRadiusResultSet<float> result(max_distance2, k);
+    out.reserve(k);
+    BoundedKnn result(out, k, max_distance2);
     const float q[3] = {query.x, query.y, query.z};
-    m_impl->tree->findNeighbors(result, q, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED, 0.0f, true));
-    const std::size_t n = result.size();
-    indices.resize(n);
-    dists.resize(n);
-    result.copy(indices.data(), dists.data(), n, true);
-    out.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) out.push_back({std::uint32_t(indices[i]), dists[i]});
+    m_impl->tree->findNeighbors(result, q, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED, 0.0f, false));
+    // Nearest first, ties by index: deterministic whatever the traversal order.
+    if (sorted)
+        std::sort(out.begin(), out.end(), [](const Neighbor& a, const Neighbor& b) {
+        return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
+    });
 }
 
 std::size_t KdTree::bytes() const {

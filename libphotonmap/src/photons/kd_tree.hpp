@@ -22,9 +22,10 @@ public:
     KdTree(KdTree&&) noexcept;
     KdTree& operator=(KdTree&&) noexcept;
 
-    // Up to k nearest points with squared distance < max_distance2, sorted
-    // nearest first, written to `out` (cleared first). Thread-safe.
-    void knn(const glm::vec3& query, std::size_t k, float max_distance2, std::vector<Neighbor>& out) const;
+    // Up to k nearest points with squared distance < max_distance2, written
+    // to `out` (cleared first); nearest first when `sorted`. Thread-safe.
+    void knn(const glm::vec3& query, std::size_t k, float max_distance2, std::vector<Neighbor>& out,
+             bool sorted = true) const;
 
     std::size_t size() const { return m_size; }
     std::size_t bytes() const;

@@ -42,7 +42,12 @@ std::vector<glm::vec3> positions_of(const std::vector<Photon>& photons) {
 glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const {
     if (!has_global()) return glm::vec3(0.0f);
     thread_local std::vector<Neighbor> found;
-    irradiance_tree->knn(p, 8, global_radius * global_radius, found);
+    const float r2 = global_radius * global_radius;
+    // The nearest point nearly always lies on the same surface: try it alone first.
+    irradiance_tree->knn(p, 1, r2, found);
+    if (found.empty()) return glm::vec3(0.0f);
+    if (glm::dot(irradiance[found[0].index].normal, normal) >= 0.7f) return irradiance[found[0].index].irradiance;
+    irradiance_tree->knn(p, 8, r2, found);
     for (const Neighbor& nb : found) {
         const IrradiancePoint& ip = irradiance[nb.index];
         if (glm::dot(ip.normal, normal) >= 0.7f) return ip.irradiance;

@@ -11,9 +11,13 @@ namespace pm::detail {
 glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q) {
     thread_local std::vector<Neighbor> found;
     const float max_r2 = q.max_radius * q.max_radius;
-    tree.knn(q.position, q.k, max_r2, found);
+    tree.knn(q.position, q.k, max_r2, found, false);
     if (found.empty()) return glm::vec3(0.0f);
-    float r2 = found.size() == q.k ? found.back().distance2 : max_r2;
+    float r2 = max_r2;
+    if (found.size() == q.k) {
+        r2 = 0.0f;
+        for (const Neighbor& nb : found) r2 = std::max(r2, nb.distance2);
+    }
     // k photons stacked on one point would give r = 0: keep the disc finite.
     r2 = std::max(r2, max_r2 * 1e-6f);
     const float r = std::sqrt(r2);
