@@ -1,4 +1,6 @@
-# filled in below
+# Every suite registers itself with CTest; labels: library, validation,
+# service, clients, browser, stress, slow.
+add_subdirectory(library)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/clients/CMakeLists.txt)
   add_subdirectory(clients)

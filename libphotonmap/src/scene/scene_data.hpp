@@ -20,7 +20,8 @@ struct TriangleMesh {
     std::vector<std::uint32_t> indices; // 3 per triangle
     std::uint32_t material = 0;
     std::size_t triangle_count() const { return indices.size() / 3; }
-    std::size_t vertex_count() const { return normals.size(); }
+    // The loader appends one padding element to positions once a mesh is complete.
+    std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
 };
 
 // Per area light: pick an emitting triangle with probability by area.

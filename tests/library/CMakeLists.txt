@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+
+add_executable(library_tests
+  test_analytic_plane.cpp
+  test_cornell_reference.cpp
+  test_determinism.cpp
+  test_energy.cpp
+  test_kd_tree.cpp
+  test_russian_roulette.cpp
+  test_sampling.cpp
+  test_settings_io.cpp
+)
+target_link_libraries(library_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(library_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+include(GoogleTest)
+gtest_discover_tests(library_tests PROPERTIES LABELS library DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,231 @@
+#pragma once
+// Builds small self-contained glTF scenes in memory for tests: quads, boxes,
+// spheres, punctual lights, cameras and the conventions' materials.
+#include <photonmap/scene.hpp>
+
+#include <nlohmann/json.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pm::test {
+
+class GltfBuilder {
+public:
+    GltfBuilder() {
+        m_doc["asset"] = {{"version", "2.0"}};
+        m_doc["scenes"] = nlohmann::json::array({{{"nodes", nlohmann::json::array()}}});
+        m_doc["scene"] = 0;
+        for (const char* k : {"nodes", "meshes", "materials", "accessors", "bufferViews", "cameras"})
+            m_doc[k] = nlohmann::json::array();
+    }
+
+    // Lambertian (the conventions' metallic 0, roughness 1, specularFactor 0).
+    int diffuse(glm::vec3 albedo, bool double_sided = true) {
+        return material({{"pbrMetallicRoughness", {{"baseColorFactor", {albedo.x, albedo.y, albedo.z, 1.0}},
+                                                   {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+                         {"doubleSided", double_sided},
+                         {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+    }
+    int mirror(glm::vec3 color = glm::vec3(1.0f), float roughness = 0.0f) {
+        return material({{"pbrMetallicRoughness", {{"baseColorFactor", {color.x, color.y, color.z, 1.0}},
+                                                   {"metallicFactor", 1.0}, {"roughnessFactor", roughness}}},
+                         {"doubleSided", true}});
+    }
+    int glass(float ior, bool solid = true) {
+        nlohmann::json ext = {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                              {"KHR_materials_ior", {{"ior", ior}}}};
+        if (solid) ext["KHR_materials_volume"] = {{"thicknessFactor", 1.0}};
+        return material({{"pbrMetallicRoughness",
+                          {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}},
+                         {"extensions", ext}});
+    }
+    // Emits radiance L (and reflects `albedo` diffusely), one-sided unless double_sided.
+    int emissive(glm::vec3 radiance, glm::vec3 albedo = glm::vec3(0.0f), bool double_sided = false) {
+        const float m = std::max(radiance.x, std::max(radiance.y, radiance.z));
+        const glm::vec3 f = m > 0 ? radiance / m : glm::vec3(0.0f);
+        return material({{"pbrMetallicRoughness", {{"baseColorFactor", {albedo.x, albedo.y, albedo.z, 1.0}},
+                                                   {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+                         {"emissiveFactor", {f.x, f.y, f.z}},
+                         {"doubleSided", double_sided},
+                         {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", m}},},
+                                         {"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+    }
+
+    // Triangles in world space; CCW = front.
+    void mesh(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices, int material,
+              const std::vector<glm::vec3>& normals = {}) {
+        nlohmann::json attrs = {{"POSITION", vec3_accessor(positions, true)}};
+        if (!normals.empty()) attrs["NORMAL"] = vec3_accessor(normals, false);
+        const int idx = index_accessor(indices);
+        m_doc["meshes"].push_back({{"primitives", {{{"attributes", attrs}, {"indices", idx}, {"material", material}}}}});
+        add_node({{"mesh", int(m_doc["meshes"].size()) - 1}});
+    }
+
+    // Quad a, b, c, d (CCW seen from the front).
+    void quad(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d, int material) {
+        mesh({a, b, c, d}, {0, 1, 2, 0, 2, 3}, material);
+    }
+
+    // Axis-aligned box with faces pointing inwards (a closed room) or outwards.
+    void box(glm::vec3 lo, glm::vec3 hi, int material, bool inward) {
+        const glm::vec3 p[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                                {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+        // Outward CCW faces.
+        const int f[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}};
+        std::vector<glm::vec3> pos;
+        std::vector<std::uint32_t> idx;
+        for (const auto& face : f) {
+            const auto base = std::uint32_t(pos.size());
+            for (int i = 0; i < 4; ++i) pos.push_back(p[face[i]]);
+            if (inward) idx.insert(idx.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+            else idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        }
+        mesh(pos, idx, material);
+    }
+
+    // UV sphere with smooth normals; `inward` flips winding and normals.
+    void sphere(glm::vec3 center, float radius, int material, int segments = 48, bool inward = false) {
+        std::vector<glm::vec3> pos, nrm;
+        std::vector<std::uint32_t> idx;
+        const int rings = segments / 2;
+        for (int r = 0; r <= rings; ++r)
+            for (int s = 0; s <= segments; ++s) {
+                const float th = float(M_PI) * r / rings, ph = 2.0f * float(M_PI) * s / segments;
+                const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+                pos.push_back(center + radius * n);
+                nrm.push_back(inward ? -n : n);
+            }
+        for (int r = 0; r < rings; ++r)
+            for (int s = 0; s < segments; ++s) {
+                const auto a = std::uint32_t(r * (segments + 1) + s), b = a + 1,
+                           c = std::uint32_t((r + 1) * (segments + 1) + s), d = c + 1;
+                if (inward) idx.insert(idx.end(), {a, b, c, b, d, c});
+                else idx.insert(idx.end(), {a, c, b, b, c, d});
+            }
+        mesh(pos, idx, material, nrm);
+    }
+
+    void point_light(glm::vec3 position, glm::vec3 color, float intensity) {
+        add_light({{"type", "point"}, {"color", {color.x, color.y, color.z}}, {"intensity", intensity}},
+                  {{"translation", {position.x, position.y, position.z}}});
+    }
+    // Spot/directional lights shine along the node's -Z; `rotation` is a glTF quaternion (x, y, z, w).
+    void spot_light(glm::vec3 position, std::array<float, 4> rotation, float intensity, float inner, float outer) {
+        add_light({{"type", "spot"}, {"color", {1, 1, 1}}, {"intensity", intensity},
+                   {"spot", {{"innerConeAngle", inner}, {"outerConeAngle", outer}}}},
+                  {{"translation", {position.x, position.y, position.z}},
+                   {"rotation", {rotation[0], rotation[1], rotation[2], rotation[3]}}});
+    }
+    void directional_light(std::array<float, 4> rotation, float intensity) {
+        add_light({{"type", "directional"}, {"color", {1, 1, 1}}, {"intensity", intensity}},
+                  {{"rotation", {rotation[0], rotation[1], rotation[2], rotation[3]}}});
+    }
+
+    // A camera at eye looking along -Z after `rotation`.
+    void camera(glm::vec3 eye, std::array<float, 4> rotation, float yfov) {
+        m_doc["cameras"].push_back({{"type", "perspective"}, {"perspective", {{"yfov", yfov}, {"znear", 0.001}}}});
+        add_node({{"camera", int(m_doc["cameras"].size()) - 1}, {"translation", {eye.x, eye.y, eye.z}},
+                  {"rotation", {rotation[0], rotation[1], rotation[2], rotation[3]}}});
+    }
+
+    std::string json() const {
+        nlohmann::json doc = m_doc;
+        doc["buffers"] = {{{"byteLength", m_bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(m_bin)}}};
+        if (!m_lights.empty()) {
+            doc["extensions"]["KHR_lights_punctual"]["lights"] = m_lights;
+        }
+        doc["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
+                                 "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"};
+        return doc.dump();
+    }
+
+    std::shared_ptr<const Scene> load() const {
+        const std::string text = json();
+        return Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()},
+                                       LoadOptions{.allow_external_files = false, .source_name = "test scene"});
+    }
+
+private:
+    int material(nlohmann::json m) {
+        m_doc["materials"].push_back(std::move(m));
+        return int(m_doc["materials"].size()) - 1;
+    }
+    void add_node(nlohmann::json node) {
+        m_doc["nodes"].push_back(std::move(node));
+        m_doc["scenes"][0]["nodes"].push_back(int(m_doc["nodes"].size()) - 1);
+    }
+    void add_light(nlohmann::json light, nlohmann::json node) {
+        m_lights.push_back(std::move(light));
+        node["extensions"] = {{"KHR_lights_punctual", {{"light", int(m_lights.size()) - 1}}}};
+        add_node(std::move(node));
+    }
+    int view(const void* data, std::size_t bytes) {
+        while (m_bin.size() % 4) m_bin.push_back(0);
+        const std::size_t offset = m_bin.size();
+        m_bin.resize(offset + bytes);
+        std::memcpy(m_bin.data() + offset, data, bytes);
+        m_doc["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}});
+        return int(m_doc["bufferViews"].size()) - 1;
+    }
+    int vec3_accessor(const std::vector<glm::vec3>& v, bool minmax) {
+        nlohmann::json acc = {{"bufferView", view(v.data(), v.size() * 12)}, {"componentType", 5126},
+                              {"count", v.size()}, {"type", "VEC3"}};
+        if (minmax) {
+            glm::vec3 lo(INFINITY), hi(-INFINITY);
+            for (const auto& p : v) {
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+            acc["min"] = {lo.x, lo.y, lo.z};
+            acc["max"] = {hi.x, hi.y, hi.z};
+        }
+        m_doc["accessors"].push_back(acc);
+        return int(m_doc["accessors"].size()) - 1;
+    }
+    int index_accessor(const std::vector<std::uint32_t>& idx) {
+        m_doc["accessors"].push_back({{"bufferView", view(idx.data(), idx.size() * 4)}, {"componentType", 5125},
+                                      {"count", idx.size()}, {"type", "SCALAR"}});
+        return int(m_doc["accessors"].size()) - 1;
+    }
+    static std::string base64(const std::vector<unsigned char>& in) {
+        static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        std::string out;
+        std::size_t i = 0;
+        for (; i + 2 < in.size(); i += 3) {
+            const unsigned v = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
+            out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+        }
+        if (i + 1 == in.size()) {
+            const unsigned v = in[i] << 16;
+            out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+        } else if (i + 2 == in.size()) {
+            const unsigned v = (in[i] << 16) | (in[i + 1] << 8);
+            out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+        }
+        return out;
+    }
+
+    nlohmann::json m_doc;
+    mutable nlohmann::json m_lights = nlohmann::json::array();
+    std::vector<unsigned char> m_bin;
+};
+
+// Quaternion (x, y, z, w) turning -Z towards `dir` (unit).
+inline std::array<float, 4> look_rotation(glm::vec3 dir) {
+    const glm::vec3 from(0, 0, -1);
+    const float c = glm::dot(from, dir);
+    if (c < -0.999999f) return {0, 1, 0, 0}; // half turn about Y
+    const glm::vec3 axis = glm::cross(from, dir);
+    const float w = std::sqrt((1.0f + c) * 0.5f), s = 0.5f / w;
+    return {axis.x * s, axis.y * s, axis.z * s, w};
+}
+
+} // namespace pm::test
