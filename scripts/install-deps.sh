@@ -12,4 +12,5 @@ $SUDO apt-get install -y --no-install-recommends \
   libcpp-httplib-dev nlohmann-json3-dev libstb-dev libtbb-dev liblz4-dev \
   libgtest-dev libgmock-dev \
   python3 python3-numpy python3-matplotlib python3-requests python3-pytest \
+  chromium chromium-driver python3-selenium \
   curl

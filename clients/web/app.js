@@ -1,0 +1,634 @@
+// photonmap viewer: upload a scene to photonmapd, follow the photon-map build,
+// orbit the camera and switch layers. Talks only to the v1 API of docs/api.md,
+// through URLs relative to this page, so it works wherever photonmapd serves it.
+"use strict";
+
+const LAYERS = ["combined", "direct", "specular", "caustic", "indirect", "emitted", "photons"];
+const POLL_MS = 300;
+const ORBIT_RAD_PER_PX = 0.01;
+const ZOOM_PER_WHEEL_UNIT = 0.0015;
+const WORLD_UP = [0, 1, 0];
+const DEFAULT_YFOV = 0.8; // the server's default
+
+const $ = (id) => document.getElementById(id);
+
+// ---------------------------------------------------------------------------
+// API
+class ApiError extends Error {
+  constructor(status, code, message, retryAfter) {
+    super(`${code}: ${message}`);
+    this.status = status;
+    this.code = code;
+    this.serverMessage = message;
+    this.retryAfter = retryAfter;
+  }
+}
+
+async function api(path, options = {}) {
+  let response;
+  try {
+    response = await fetch(path, options);
+  } catch (e) {
+    throw new ApiError(0, "unreachable", `cannot reach the server (${e.message})`, null);
+  }
+  if (response.ok) return response;
+  let code = `http_${response.status}`;
+  let message = response.statusText || "request failed";
+  try {
+    const body = await response.json();
+    if (body && body.error) {
+      code = body.error.code || code;
+      message = body.error.message || message;
+    }
+  } catch (_) { /* not JSON: keep the status */ }
+  const ra = parseFloat(response.headers.get("Retry-After"));
+  throw new ApiError(response.status, code, message, Number.isFinite(ra) ? ra : null);
+}
+
+const sceneUrl = (id) => `v1/scenes/${encodeURIComponent(id)}`;
+
+// ---------------------------------------------------------------------------
+// Small vector helpers
+const add = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+const scale = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const length = (a) => Math.sqrt(dot(a, a));
+const normalize = (a) => scale(a, 1 / (length(a) || 1));
+const fmt = (v) => v.map((c) => +c.toFixed(4)).join(",");
+
+// ---------------------------------------------------------------------------
+// glTF: camera 0 and bounds from the uploaded file, so the orbit starts from
+// the scene's own view. Only the JSON is read (node transforms, accessor
+// min/max); the geometry itself is never decoded here.
+function gltfJson(bytes) {
+  const view = new DataView(bytes);
+  if (bytes.byteLength >= 20 && view.getUint32(0, true) === 0x46546c67) { // "glTF"
+    const chunkLength = view.getUint32(12, true);
+    if (view.getUint32(16, true) !== 0x4e4f534a) return null; // "JSON"
+    return JSON.parse(new TextDecoder().decode(new Uint8Array(bytes, 20, chunkLength)));
+  }
+  return JSON.parse(new TextDecoder().decode(new Uint8Array(bytes)));
+}
+
+// Column-major 4x4 as in glTF.
+function mat4Mul(a, b) {
+  const r = new Array(16).fill(0);
+  for (let c = 0; c < 4; c++)
+    for (let rr = 0; rr < 4; rr++)
+      for (let k = 0; k < 4; k++) r[c * 4 + rr] += a[k * 4 + rr] * b[c * 4 + k];
+  return r;
+}
+
+function nodeMatrix(node) {
+  if (node.matrix) return node.matrix.slice();
+  const [tx, ty, tz] = node.translation || [0, 0, 0];
+  const [x, y, z, w] = node.rotation || [0, 0, 0, 1];
+  const [sx, sy, sz] = node.scale || [1, 1, 1];
+  return [
+    (1 - 2 * (y * y + z * z)) * sx, 2 * (x * y + z * w) * sx, 2 * (x * z - y * w) * sx, 0,
+    2 * (x * y - z * w) * sy, (1 - 2 * (x * x + z * z)) * sy, 2 * (y * z + x * w) * sy, 0,
+    2 * (x * z + y * w) * sz, 2 * (y * z - x * w) * sz, (1 - 2 * (x * x + y * y)) * sz, 0,
+    tx, ty, tz, 1,
+  ];
+}
+
+const transformPoint = (m, p) => [0, 1, 2].map((i) => m[i] * p[0] + m[4 + i] * p[1] + m[8 + i] * p[2] + m[12 + i]);
+const transformDir = (m, d) => [0, 1, 2].map((i) => m[i] * d[0] + m[4 + i] * d[1] + m[8 + i] * d[2]);
+
+function analyseGltf(doc) {
+  const nodes = doc.nodes || [];
+  const scenes = doc.scenes || [];
+  const roots = scenes.length ? (scenes[doc.scene || 0].nodes || []) : nodes.map((_, i) => i);
+  let camera = null;
+  let lo = [Infinity, Infinity, Infinity];
+  let hi = [-Infinity, -Infinity, -Infinity];
+  const visit = (index, parent, depth) => {
+    const node = nodes[index];
+    if (!node || depth > 64) return;
+    const world = mat4Mul(parent, nodeMatrix(node));
+    if (camera === null && node.camera !== undefined && doc.cameras && doc.cameras[node.camera]) {
+      const cam = doc.cameras[node.camera];
+      if (cam.type === "perspective" && cam.perspective) {
+        camera = {
+          eye: transformPoint(world, [0, 0, 0]),
+          forward: normalize(transformDir(world, [0, 0, -1])),
+          up: normalize(transformDir(world, [0, 1, 0])),
+          yfov: cam.perspective.yfov,
+        };
+      }
+    }
+    if (node.mesh !== undefined && doc.meshes && doc.meshes[node.mesh]) {
+      for (const prim of doc.meshes[node.mesh].primitives || []) {
+        const acc = doc.accessors && doc.accessors[prim.attributes && prim.attributes.POSITION];
+        if (!acc || !acc.min || !acc.max) continue;
+        for (let corner = 0; corner < 8; corner++) {
+          const p = [0, 1, 2].map((i) => ((corner >> i) & 1 ? acc.max[i] : acc.min[i]));
+          const q = transformPoint(world, p);
+          lo = lo.map((v, i) => Math.min(v, q[i]));
+          hi = hi.map((v, i) => Math.max(v, q[i]));
+        }
+      }
+    }
+    for (const child of node.children || []) visit(child, world, depth + 1);
+  };
+  const identity = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
+  for (const r of roots) visit(r, identity, 0);
+  const bounds = Number.isFinite(lo[0]) ? { lo, hi } : null;
+  return { camera, bounds };
+}
+
+// The initial orbit pose {eye, target, yfov} for a scene, from its glTF.
+function initialView({ camera, bounds }) {
+  const center = bounds ? scale(add(bounds.lo, bounds.hi), 0.5) : [0, 0, 0];
+  const diagonal = bounds ? length(sub(bounds.hi, bounds.lo)) : 2;
+  if (camera) {
+    // Orbit about the point of the view ray nearest the scene's centre.
+    const t = dot(sub(center, camera.eye), camera.forward);
+    const dist = t > 1e-3 ? t : diagonal / 2;
+    return { eye: camera.eye, target: add(camera.eye, scale(camera.forward, dist)), yfov: camera.yfov };
+  }
+  return { eye: add(center, [0, 0, diagonal]), target: center, yfov: DEFAULT_YFOV };
+}
+
+// ---------------------------------------------------------------------------
+// Orbit camera: spherical coordinates about the target, world Y up.
+class Orbit {
+  constructor(view) {
+    this.reset(view);
+  }
+  reset({ eye, target, yfov }) {
+    this.initial = { eye, target, yfov };
+    const offset = sub(eye, target);
+    this.target = target.slice();
+    this.radius = length(offset) || 1;
+    this.minRadius = this.radius * 0.05;
+    this.maxRadius = this.radius * 20;
+    this.azimuth = Math.atan2(offset[0], offset[2]);
+    this.elevation = Math.asin(Math.max(-1, Math.min(1, offset[1] / this.radius)));
+    this.yfov = yfov || DEFAULT_YFOV;
+  }
+  rotate(dx, dy) {
+    const limit = Math.PI / 2 - 0.01; // never straight up or down: up would be parallel to the view
+    this.azimuth -= dx * ORBIT_RAD_PER_PX;
+    this.elevation = Math.max(-limit, Math.min(limit, this.elevation + dy * ORBIT_RAD_PER_PX));
+  }
+  zoom(units) {
+    this.radius = Math.max(this.minRadius, Math.min(this.maxRadius, this.radius * Math.exp(units * ZOOM_PER_WHEEL_UNIT)));
+  }
+  eye() {
+    const c = Math.cos(this.elevation);
+    return add(this.target, scale([c * Math.sin(this.azimuth), Math.sin(this.elevation), c * Math.cos(this.azimuth)],
+      this.radius));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// State
+const state = {
+  sceneId: null,
+  scene: null,          // the last scene resource
+  orbit: null,          // null until a pose is known; then frames use eye/target
+  useSceneCamera: true, // until the first drag with no known pose: camera=0
+  layer: "combined",
+  pollTimer: null,
+  pollToken: 0,
+  inFlight: false,
+  pending: null,        // {preview} of the newest wanted frame
+  lastUrl: null,
+  seq: 0,
+  objectUrl: null,
+  fullFrameTimer: null,
+};
+
+const viewKey = (id) => `photonmap.view.${id}`;
+
+function rememberView(id, view) {
+  try { localStorage.setItem(viewKey(id), JSON.stringify(view)); } catch (_) { /* private mode */ }
+}
+
+function recallView(id) {
+  try { return JSON.parse(localStorage.getItem(viewKey(id)) || "null"); } catch (_) { return null; }
+}
+
+// ---------------------------------------------------------------------------
+// UI helpers
+function showError(err) {
+  const box = $("error");
+  if (!err) {
+    box.hidden = true;
+    box.textContent = "";
+    return;
+  }
+  box.hidden = false;
+  box.textContent = err instanceof ApiError ? `${err.code}: ${err.serverMessage}` : String(err.message || err);
+  box.dataset.code = err.code || "";
+}
+
+function setBuildStatus(scene) {
+  const status = scene ? scene.status : "none";
+  const progress = scene ? (status === "ready" ? 1 : Number(scene.progress) || 0) : 0;
+  $("build-progress").value = progress;
+  const el = $("build-status");
+  el.dataset.status = status;
+  if (!scene) el.textContent = "no scene";
+  else if (status === "building") el.textContent = `building ${(progress * 100).toFixed(0)}%${scene.phase ? ` — ${scene.phase}` : ""}`;
+  else if (status === "failed") el.textContent = `failed: ${scene.error ? `${scene.error.code}: ${scene.error.message}` : "?"}`;
+  else el.textContent = status;
+}
+
+function setSceneInfo(scene) {
+  const dl = $("scene-info");
+  dl.textContent = "";
+  if (!scene) return;
+  const rows = [["id", scene.id]];
+  if (scene.triangles !== undefined) rows.push(["triangles", scene.triangles]);
+  if (scene.lights) rows.push(["lights", scene.lights.map((l) => `${l.name || "?"} (${l.type})`).join(", ")]);
+  if (scene.photons) {
+    const p = scene.photons;
+    rows.push(["photons", `global ${p.global_stored ?? 0}, caustic ${p.caustic_stored ?? 0}`]);
+  }
+  if (scene.effects) {
+    rows.push(["effects", Object.entries(scene.effects).filter(([, d]) => d && d.enabled).map(([k]) => k).join(", ") || "none"]);
+  }
+  if (scene.timings) {
+    const total = Object.values(scene.timings).reduce((a, b) => a + Number(b), 0);
+    rows.push(["build", `${total.toFixed(2)} s`]);
+  }
+  for (const w of scene.warnings || []) rows.push(["warning", w]);
+  for (const [k, v] of rows) {
+    const dt = document.createElement("dt");
+    dt.textContent = k;
+    const dd = document.createElement("dd");
+    dd.textContent = v;
+    dl.append(dt, dd);
+  }
+}
+
+// Which layers the scene has (mirrors the renderer's plan: a layer exists
+// when its effect is called for and its photon map was built).
+function availableLayers(scene) {
+  const fx = scene.effects || {};
+  const on = (name) => !!(fx[name] && fx[name].enabled);
+  const ps = scene.photon_settings || {};
+  const ph = scene.photons;
+  const built = (emittedKey, toggle, effect) => {
+    if (ph && scene.status === "ready") return Number(ph[emittedKey]) > 0;
+    if (toggle === "off") return false;
+    return toggle === "on" || effect;
+  };
+  const hasGlobal = built("global_emitted", ps.global_map, on("diffuse"));
+  return {
+    combined: true,
+    direct: on("light_reaches_scene") && (!scene.lights || scene.lights.length > 0),
+    specular: on("specular"),
+    caustic: built("caustic_emitted", ps.caustics, on("caustics")),
+    indirect: hasGlobal,
+    emitted: on("emission"),
+    photons: hasGlobal,
+  };
+}
+
+function setLayers(available) {
+  for (const button of document.querySelectorAll("#layers button")) {
+    const layer = button.dataset.layer;
+    button.disabled = available ? !available[layer] : layer !== "combined";
+    button.title = button.disabled ? "this scene does not call for this layer" : `show the ${layer} layer`;
+  }
+  if (available && !available[state.layer]) selectLayer("combined", false);
+}
+
+function selectLayer(layer, render = true) {
+  state.layer = layer;
+  for (const button of document.querySelectorAll("#layers button"))
+    button.setAttribute("aria-pressed", String(button.dataset.layer === layer));
+  if (render) requestFrame();
+}
+
+function showCamera() {
+  const el = $("camera-readout");
+  if (state.orbit && !state.useSceneCamera) {
+    el.textContent = `eye ${fmt(state.orbit.eye())}  target ${fmt(state.orbit.target)}`;
+  } else {
+    el.textContent = "scene camera 0";
+  }
+  el.dataset.eye = state.orbit && !state.useSceneCamera ? fmt(state.orbit.eye()) : "";
+}
+
+function intInput(id, fallback) {
+  const v = parseInt($(id).value, 10);
+  return Number.isFinite(v) && v > 0 ? v : fallback;
+}
+
+// ---------------------------------------------------------------------------
+// Frames: at most one request in flight; the newest wish wins, so a fast drag
+// never queues a backlog of stale frames on the server.
+function frameUrl(preview) {
+  const width = intInput("width", 256);
+  const height = intInput("height", 256);
+  const params = new URLSearchParams();
+  if (state.orbit && !state.useSceneCamera) {
+    params.set("eye", fmt(state.orbit.eye()));
+    params.set("target", fmt(state.orbit.target));
+    params.set("up", fmt(WORLD_UP));
+    params.set("yfov", String(+state.orbit.yfov.toFixed(6)));
+  } else {
+    params.set("camera", "0");
+  }
+  params.set("width", String(preview ? Math.max(8, Math.round(width / 2)) : width));
+  params.set("height", String(preview ? Math.max(8, Math.round(height / 2)) : height));
+  params.set("spp", String(preview ? 1 : intInput("spp", 4)));
+  params.set("layer", state.layer);
+  params.set("wait", "10");
+  // URLSearchParams writes "," as %2C; the server decodes both, bare is easier to read in logs.
+  return `${sceneUrl(state.sceneId)}/frame?${params.toString().replace(/%2C/g, ",")}`;
+}
+
+function requestFrame({ preview = false } = {}) {
+  if (!state.sceneId || !state.scene || state.scene.status !== "ready") return;
+  state.pending = { preview: preview && $("preview").checked };
+  showCamera();
+  pump();
+}
+
+async function pump() {
+  if (state.inFlight || !state.pending) return;
+  const wish = state.pending;
+  state.pending = null;
+  const url = frameUrl(wish.preview);
+  if (url === state.lastUrl) return;
+  state.inFlight = true;
+  $("busy").hidden = false;
+  const t0 = performance.now();
+  const layer = state.layer;
+  try {
+    const response = await api(url);
+    const blob = await response.blob();
+    const roundTrip = performance.now() - t0;
+    await showFrame(blob, layer, response.headers, roundTrip);
+    state.lastUrl = url;
+    showError(null);
+  } catch (err) {
+    if (err instanceof ApiError && (err.status === 429 || err.status === 503)) {
+      // Busy or still building: try again after the server's hint.
+      state.pending = state.pending || wish;
+      await new Promise((r) => setTimeout(r, Math.min(5, err.retryAfter ?? 1) * 1000));
+    } else {
+      if (err instanceof ApiError && err.status === 409) {
+        // A layer the scene does not have: disable it and fall back.
+        const button = document.querySelector(`#layers button[data-layer="${layer}"]`);
+        if (button) button.disabled = true;
+        if (state.layer === layer) selectLayer("combined", false);
+        state.pending = state.pending || { preview: false };
+      }
+      showError(err);
+    }
+  } finally {
+    state.inFlight = false;
+    $("busy").hidden = true;
+  }
+  pump();
+}
+
+function showFrame(blob, layer, headers, roundTrip) {
+  return new Promise((resolve, reject) => {
+    const img = $("frame");
+    const url = URL.createObjectURL(blob);
+    img.onload = () => {
+      if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
+      state.objectUrl = url;
+      state.seq += 1;
+      img.dataset.seq = String(state.seq);
+      img.dataset.layer = layer;
+      $("placeholder").hidden = true;
+      resolve();
+    };
+    img.onerror = () => {
+      URL.revokeObjectURL(url);
+      reject(new Error("the frame is not a displayable image"));
+    };
+    img.src = url;
+    const cache = headers.get("X-Photonmap-Cache") || "–";
+    const badge = $("cache");
+    badge.textContent = cache;
+    badge.dataset.cache = cache;
+    badge.className = `badge ${cache === "hit" ? "ok" : cache === "miss" ? "warn" : ""}`;
+    $("timing").textContent = formatServerTiming(headers.get("Server-Timing"));
+    $("roundtrip").textContent = `${roundTrip.toFixed(0)} ms`;
+  });
+}
+
+function formatServerTiming(value) {
+  if (!value) return "–";
+  return value.split(",").map((entry) => {
+    const [name, ...params] = entry.trim().split(";");
+    const dur = params.map((p) => p.trim()).find((p) => p.startsWith("dur="));
+    return dur ? `${name} ${(+dur.slice(4)).toFixed(1)} ms` : name;
+  }).join(" · ");
+}
+
+// ---------------------------------------------------------------------------
+// Scenes: upload, list, select, poll the build.
+function contentType(file) {
+  const name = file.name.toLowerCase();
+  if (name.endsWith(".glb")) return "model/gltf-binary";
+  if (name.endsWith(".gltf")) return "model/gltf+json";
+  return file.type || "application/octet-stream";
+}
+
+async function upload() {
+  const file = $("scene-file").files[0];
+  if (!file) return;
+  showError(null);
+  $("upload").disabled = true;
+  try {
+    const bytes = await file.arrayBuffer();
+    let view = null;
+    try {
+      view = initialView(analyseGltf(gltfJson(bytes)));
+    } catch (_) { /* the server says what is wrong with the file */ }
+    const params = new URLSearchParams();
+    for (const [id, key] of [["global-photons", "global_photons"], ["caustic-photons", "caustic_photons"]]) {
+      const v = $(id).value.trim();
+      if (v !== "") params.set(key, v);
+    }
+    setBuildStatus({ status: "uploading", progress: 0 });
+    const response = await api(`v1/scenes?${params}`, {
+      method: "POST", body: bytes, headers: { "Content-Type": contentType(file) },
+    });
+    const scene = await response.json();
+    if (view) rememberView(scene.id, view);
+    await refreshScenes(scene.id);
+    openScene(scene.id, scene);
+  } catch (err) {
+    showError(err);
+    setBuildStatus(null);
+  } finally {
+    $("upload").disabled = !$("scene-file").files.length;
+  }
+}
+
+async function refreshScenes(selectId) {
+  const select = $("scene-select");
+  try {
+    const { scenes } = await (await api("v1/scenes")).json();
+    const keep = selectId ?? state.sceneId ?? "";
+    select.textContent = "";
+    select.append(new Option(scenes.length ? "—" : "(none uploaded)", ""));
+    for (const s of scenes) {
+      const label = `${s.id} · ${s.status}${s.triangles !== undefined ? ` · ${s.triangles} tris` : ""}`;
+      select.append(new Option(label, s.id));
+    }
+    select.value = scenes.some((s) => s.id === keep) ? keep : "";
+  } catch (err) {
+    showError(err);
+  }
+}
+
+function openScene(id, scene = null) {
+  clearTimeout(state.pollTimer);
+  state.pollToken += 1;
+  state.sceneId = id;
+  state.scene = null;
+  state.lastUrl = null;
+  state.pending = null;
+  const view = recallView(id);
+  state.orbit = view ? new Orbit(view) : null;
+  state.useSceneCamera = !view;
+  setLayers(null);
+  setSceneInfo(scene);
+  showCamera();
+  if (!id) {
+    setBuildStatus(null);
+    return;
+  }
+  if (scene) setBuildStatus(scene);
+  poll(state.pollToken);
+}
+
+async function poll(token) {
+  if (token !== state.pollToken) return; // another scene was opened meanwhile
+  try {
+    const scene = await (await api(sceneUrl(state.sceneId))).json();
+    if (token !== state.pollToken) return;
+    setBuildStatus(scene);
+    setSceneInfo(scene);
+    if (scene.status === "ready") {
+      const first = !state.scene || state.scene.status !== "ready";
+      state.scene = scene;
+      setLayers(availableLayers(scene));
+      if (first) requestFrame();
+      refreshScenes();
+      return;
+    }
+    state.scene = scene;
+    if (scene.status === "failed") {
+      refreshScenes();
+      return;
+    }
+  } catch (err) {
+    showError(err);
+    if (err instanceof ApiError && err.status === 404) return;
+  }
+  state.pollTimer = setTimeout(() => poll(token), POLL_MS);
+}
+
+// ---------------------------------------------------------------------------
+// Orbit with the pointer, zoom with the wheel.
+function ensureOrbit() {
+  if (!state.orbit) {
+    // No pose known for this scene (picked from the list in another
+    // browser): orbit a default view of the origin.
+    state.orbit = new Orbit({ eye: [0, 0, 4], target: [0, 0, 0], yfov: DEFAULT_YFOV });
+  }
+  state.useSceneCamera = false;
+}
+
+function installViewportControls() {
+  const viewport = $("viewport");
+  let drag = null;
+  viewport.addEventListener("pointerdown", (e) => {
+    if (!state.scene || state.scene.status !== "ready" || e.button !== 0) return;
+    drag = { x: e.clientX, y: e.clientY, moved: false };
+    viewport.setPointerCapture(e.pointerId);
+    e.preventDefault();
+  });
+  viewport.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    const dx = e.clientX - drag.x;
+    const dy = e.clientY - drag.y;
+    if (dx === 0 && dy === 0) return;
+    drag.x = e.clientX;
+    drag.y = e.clientY;
+    drag.moved = true;
+    ensureOrbit();
+    state.orbit.rotate(dx, dy);
+    requestFrame({ preview: true });
+  });
+  const end = (e) => {
+    if (!drag) return;
+    const moved = drag.moved;
+    drag = null;
+    if (viewport.hasPointerCapture(e.pointerId)) viewport.releasePointerCapture(e.pointerId);
+    if (moved) requestFrame({ preview: false });
+  };
+  viewport.addEventListener("pointerup", end);
+  viewport.addEventListener("pointercancel", end);
+  viewport.addEventListener("wheel", (e) => {
+    if (!state.scene || state.scene.status !== "ready") return;
+    e.preventDefault();
+    ensureOrbit();
+    const units = e.deltaMode === 1 ? e.deltaY * 33 : e.deltaMode === 2 ? e.deltaY * 500 : e.deltaY;
+    state.orbit.zoom(units);
+    requestFrame({ preview: true });
+    clearTimeout(state.fullFrameTimer);
+    state.fullFrameTimer = setTimeout(() => requestFrame({ preview: false }), 250);
+  }, { passive: false });
+  viewport.addEventListener("keydown", (e) => {
+    const step = { ArrowLeft: [-20, 0], ArrowRight: [20, 0], ArrowUp: [0, -20], ArrowDown: [0, 20] }[e.key];
+    if (!step || !state.scene || state.scene.status !== "ready") return;
+    e.preventDefault();
+    ensureOrbit();
+    state.orbit.rotate(step[0], step[1]);
+    requestFrame();
+  });
+}
+
+// ---------------------------------------------------------------------------
+async function checkHealth() {
+  const badge = $("server-health");
+  try {
+    const h = await (await api("healthz")).json();
+    badge.textContent = `server ${h.status}`;
+    badge.className = "badge ok";
+  } catch (err) {
+    badge.textContent = "server unreachable";
+    badge.className = "badge err";
+  }
+}
+
+function init() {
+  $("scene-file").addEventListener("change", () => { $("upload").disabled = !$("scene-file").files.length; });
+  $("upload").addEventListener("click", upload);
+  $("refresh-scenes").addEventListener("click", () => refreshScenes());
+  $("scene-select").addEventListener("change", (e) => openScene(e.target.value || null));
+  for (const button of document.querySelectorAll("#layers button"))
+    button.addEventListener("click", () => { if (!button.disabled) selectLayer(button.dataset.layer); });
+  for (const id of ["width", "height", "spp"]) $(id).addEventListener("change", () => requestFrame());
+  $("reset-camera").addEventListener("click", () => {
+    const view = state.sceneId && recallView(state.sceneId);
+    if (view) state.orbit = new Orbit(view);
+    else { state.orbit = null; state.useSceneCamera = true; }
+    requestFrame();
+  });
+  installViewportControls();
+  setLayers(null);
+  showCamera();
+  checkHealth();
+  refreshScenes();
+}
+
+document.addEventListener("DOMContentLoaded", init);
+
+// For tests and the console.
+window.photonmapViewer = { state, Orbit, analyseGltf, initialView, availableLayers, formatServerTiming, LAYERS };

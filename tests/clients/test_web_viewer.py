@@ -1,0 +1,231 @@
+"""The web viewer (clients/web) in a real headless Chromium, driven by Selenium,
+against a real photonmapd serving the page with --web-dir clients/web.
+
+Skips (with the reason) when selenium, chromium/chromedriver or photonmapd is
+missing. Every wait is bounded. Set PHOTONMAP_WEB_TEST_URL to drive a server
+that is already running instead of starting one.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO, SMALL_PHOTONS, Photonmapd
+
+selenium = pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
+from selenium import webdriver  # noqa: E402
+from selenium.common.exceptions import TimeoutException, WebDriverException  # noqa: E402
+from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
+from selenium.webdriver.common.actions.wheel_input import ScrollOrigin  # noqa: E402
+from selenium.webdriver.chrome.service import Service as ChromeService  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.support.ui import Select, WebDriverWait  # noqa: E402
+
+WEB_DIR = REPO / "clients" / "web"
+BUILD_TIMEOUT = 90   # seconds for the small Cornell build (a few seconds on 2 cores)
+FRAME_TIMEOUT = 45   # seconds for one 64x64 frame, however busy the machine
+
+
+def find_browser() -> tuple[str | None, str | None]:
+    chrome = next((p for p in (os.environ.get("CHROME_BIN"), shutil.which("chromium"),
+                               shutil.which("chromium-browser"), shutil.which("google-chrome")) if p), None)
+    driver = next((p for p in (os.environ.get("CHROMEDRIVER"), shutil.which("chromedriver"),
+                               "/usr/lib/chromium/chromedriver") if p and os.path.exists(p)), None)
+    return chrome, driver
+
+
+@pytest.fixture(scope="module")
+def web_server(tmp_path_factory):
+    url = os.environ.get("PHOTONMAP_WEB_TEST_URL")
+    if url:
+        yield url.rstrip("/")
+        return
+    from conftest import find_photonmapd
+    binary, why = find_photonmapd()
+    if binary is None:
+        pytest.skip(why)
+    srv = Photonmapd(binary, tmp_path_factory.mktemp("photonmapd-web"), web_dir=WEB_DIR)
+    srv.start()
+    yield srv.url
+    srv.stop()
+
+
+@pytest.fixture(scope="module")
+def browser(web_server):
+    chrome, driver_path = find_browser()
+    if chrome is None or driver_path is None:
+        pytest.skip("chromium and chromium-driver not installed (apt-get install chromium chromium-driver)")
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = chrome
+    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu",
+                "--window-size=1280,1000", "--disable-extensions", "--no-first-run"):
+        opts.add_argument(arg)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    try:
+        # An explicit driver path: Selenium Manager must not try the network.
+        d = webdriver.Chrome(service=ChromeService(executable_path=driver_path), options=opts)
+    except WebDriverException as e:
+        pytest.skip(f"chromium did not start: {e.msg}")
+    d.set_page_load_timeout(30)
+    d.set_script_timeout(30)
+    d.get(web_server + "/")
+    yield d
+    d.quit()
+
+
+def wait(driver, condition, timeout: float, what: str):
+    try:
+        return WebDriverWait(driver, timeout, poll_frequency=0.1).until(lambda d: condition(d))
+    except TimeoutException:
+        status = driver.find_element(By.ID, "build-status").text
+        error = driver.find_element(By.ID, "error").text
+        logs = [e["message"] for e in driver.get_log("browser")][-10:]
+        pytest.fail(f"timed out after {timeout} s waiting for {what}; build status {status!r}, "
+                    f"error box {error!r}, console {logs}")
+
+
+def seq(driver) -> int:
+    return int(driver.find_element(By.ID, "frame").get_attribute("data-seq") or 0)
+
+
+def natural_width(driver) -> int:
+    return driver.execute_script("return document.getElementById('frame').naturalWidth")
+
+
+def frame_url(driver) -> str:
+    return driver.execute_script("return window.photonmapViewer.state.lastUrl") or ""
+
+
+def set_value(driver, element_id: str, value) -> None:
+    el = driver.find_element(By.ID, element_id)
+    el.clear()
+    el.send_keys(str(value))
+
+
+def severe_console_errors(driver) -> list[str]:
+    return [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"
+            and "favicon" not in e["message"]]
+
+
+def test_page_loads_and_sees_the_server(browser):
+    assert browser.title == "photonmap viewer"
+    wait(browser, lambda d: d.find_element(By.ID, "server-health").text == "server ok", 10, "GET /healthz")
+    assert browser.find_element(By.ID, "upload").get_attribute("disabled") is not None
+    assert severe_console_errors(browser) == []
+
+
+def test_upload_through_file_input_builds_and_shows_a_frame(browser, scene_path):
+    set_value(browser, "global-photons", SMALL_PHOTONS["global_photons"])
+    set_value(browser, "caustic-photons", SMALL_PHOTONS["caustic_photons"])
+    set_value(browser, "width", 64)
+    set_value(browser, "height", 64)
+    set_value(browser, "spp", 1)
+    browser.find_element(By.ID, "scene-file").send_keys(str(scene_path))
+    upload = browser.find_element(By.ID, "upload")
+    wait(browser, lambda d: upload.is_enabled(), 5, "the upload button to enable")
+    upload.click()
+    status = browser.find_element(By.ID, "build-status")
+    wait(browser, lambda d: status.get_attribute("data-status") in ("ready", "failed"), BUILD_TIMEOUT, "the build")
+    assert status.get_attribute("data-status") == "ready", status.text
+    assert float(browser.find_element(By.ID, "build-progress").get_attribute("value")) == 1.0
+
+    wait(browser, lambda d: seq(d) >= 1 and natural_width(d) > 0, FRAME_TIMEOUT, "the first frame")
+    assert natural_width(browser) == 64
+    # The pose came from the glTF's camera: eye/target requests from the start.
+    assert "eye=" in frame_url(browser) and "layer=combined" in frame_url(browser)
+    assert browser.find_element(By.ID, "cache").text in ("hit", "miss")
+    assert browser.find_element(By.ID, "timing").text not in ("", "–")
+    # The scene is now in the list, selected.
+    assert Select(browser.find_element(By.ID, "scene-select")).first_selected_option.get_attribute("value")
+    # Cornell-glass calls for every layer but emission may be absent; caustics are there.
+    assert browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="caustic"]').is_enabled()
+    assert severe_console_errors(browser) == []
+
+
+def test_layer_switch_fetches_that_layer(browser):
+    before = seq(browser)
+    button = browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="caustic"]')
+    button.click()
+    wait(browser, lambda d: seq(d) > before, FRAME_TIMEOUT, "the caustic frame")
+    img = browser.find_element(By.ID, "frame")
+    assert img.get_attribute("data-layer") == "caustic"
+    assert "layer=caustic" in frame_url(browser)
+    assert button.get_attribute("aria-pressed") == "true"
+    # And back, for the orbit tests.
+    before = seq(browser)
+    browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="combined"]').click()
+    wait(browser, lambda d: seq(d) > before and d.find_element(By.ID, "frame").get_attribute("data-layer") == "combined",
+         FRAME_TIMEOUT, "the combined frame")
+
+
+def _eye(driver) -> list[float]:
+    return [float(c) for c in driver.find_element(By.ID, "camera-readout").get_attribute("data-eye").split(",")]
+
+
+def test_drag_orbits_the_camera(browser):
+    eye_before = _eye(browser)
+    url_before = frame_url(browser)
+    before = seq(browser)
+    viewport = browser.find_element(By.ID, "viewport")
+    ActionChains(browser).move_to_element(viewport).click_and_hold().move_by_offset(40, 0) \
+        .move_by_offset(40, 10).release().perform()
+    # A new full-size frame at the new pose (previews while dragging are half size).
+    wait(browser, lambda d: seq(d) > before and frame_url(d) != url_before and "width=64" in frame_url(d)
+         and natural_width(d) == 64, FRAME_TIMEOUT, "the frame after the drag")
+    eye_after = _eye(browser)
+    assert eye_after != eye_before
+    target = [0.0, 0.0, 0.0]
+    # Orbiting keeps the distance to the target.
+    assert math.dist(eye_after, target) == pytest.approx(math.dist(eye_before, target), rel=1e-3)
+    assert "eye=" in frame_url(browser) and "up=0,1,0" in frame_url(browser)
+
+
+def test_wheel_zooms(browser):
+    eye_before = _eye(browser)
+    before = seq(browser)
+    viewport = browser.find_element(By.ID, "viewport")
+    ActionChains(browser).scroll_from_origin(ScrollOrigin.from_element(viewport), 0, 200).perform()
+    wait(browser, lambda d: seq(d) > before and _eye(d) != eye_before and natural_width(d) == 64,
+         FRAME_TIMEOUT, "the frame after zooming")
+    assert math.dist(_eye(browser), [0, 0, 0]) > math.dist(eye_before, [0, 0, 0])  # wheel down: out
+
+
+def test_pick_an_uploaded_scene_disables_absent_layers(browser, web_server):
+    from photonmap_client import Client
+    empty = REPO / "scenes" / "cornell-empty" / "cornell-empty.gltf"
+    if not empty.exists():
+        empty = Path("/work/shared/scenes/cornell-empty/cornell-empty.gltf")
+    if not empty.exists():
+        pytest.skip("cornell-empty.gltf not found")
+    client = Client(web_server, timeout=60)
+    up = client.upload_scene(empty, **SMALL_PHOTONS)
+    client.wait_ready(up.id, timeout=BUILD_TIMEOUT)
+
+    browser.find_element(By.ID, "refresh-scenes").click()
+    select = browser.find_element(By.ID, "scene-select")
+    wait(browser, lambda d: any(o.get_attribute("value") == up.id for o in Select(select).options), 10,
+         "the scene list to show the new scene")
+    before = seq(browser)
+    Select(select).select_by_value(up.id)
+    wait(browser, lambda d: d.find_element(By.ID, "build-status").get_attribute("data-status") == "ready", 20,
+         "the picked scene's status")
+    wait(browser, lambda d: seq(d) > before and natural_width(d) > 0, FRAME_TIMEOUT, "the picked scene's frame")
+    # No glass or mirror: no caustic map, no specular layer.
+    assert not browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="caustic"]').is_enabled()
+    assert browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="combined"]').is_enabled()
+    assert up.id in frame_url(browser)
+
+
+def test_bad_upload_shows_the_server_error(browser, tmp_path):
+    bogus = tmp_path / "notes.txt"
+    bogus.write_text("not a scene")
+    browser.find_element(By.ID, "scene-file").send_keys(str(bogus))
+    browser.find_element(By.ID, "upload").click()
+    box = browser.find_element(By.ID, "error")
+    wait(browser, lambda d: box.is_displayed() and box.text, 15, "the error box")
+    assert box.get_attribute("data-code") == "unsupported_media_type", box.text
