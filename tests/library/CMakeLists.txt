@@ -5,6 +5,7 @@ add_executable(library_tests
   test_analytic_plane.cpp
   test_cornell_reference.cpp
   test_determinism.cpp
+  test_effects.cpp
   test_energy.cpp
   test_kd_tree.cpp
   test_russian_roulette.cpp

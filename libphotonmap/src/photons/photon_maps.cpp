@@ -79,9 +79,10 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
 
     st.global_built = detail::decide(settings.global_map, fx.diffuse, st.global_reason);
     st.caustic_built = detail::decide(settings.caustics, fx.caustics, st.caustic_reason);
-    if (!fx.light_reaches_scene.enabled && (st.global_built || st.caustic_built)) {
+    if (!fx.light_reaches_scene.enabled) {
+        // Even a forced map would stay empty: say so instead of tracing in vain.
         st.warnings.push_back("no light reaches the scene (" + fx.light_reaches_scene.reason +
-                              "): no photon maps built");
+                              "): no photon maps built, the image will be black");
         st.global_built = st.caustic_built = false;
         st.global_reason = st.caustic_reason = fx.light_reaches_scene.reason;
     }
