@@ -22,17 +22,21 @@ from conftest import REPO
 EXAMPLE = REPO / "clients" / "cpp"
 
 
-def find_build_dir() -> tuple[Path | None, str]:
+def find_build_dirs() -> tuple[list[Path], str]:
+    """The build dir(s) to install from, and why there is none."""
     env = os.environ.get("PHOTONMAP_BUILD_DIR")
     if env:
         p = Path(env)
-        if (p / "cmake_install.cmake").is_file():
-            return p, ""
-        return None, f"$PHOTONMAP_BUILD_DIR={env} is not a configured CMake build dir"
+        if not (p / "cmake_install.cmake").is_file():
+            return [], f"$PHOTONMAP_BUILD_DIR={env} is not a configured CMake build dir"
+        if not (p / "libphotonmap" / "libphotonmap.so").exists():
+            return [], f"{p}: libphotonmap not built yet"
+        return [p], ""
     found = [Path(p).parents[1] for p in glob.glob(str(REPO / "build*" / "libphotonmap" / "libphotonmap.so"))]
     if found:
-        return max(found, key=lambda p: (p / "libphotonmap" / "libphotonmap.so").stat().st_mtime), ""
-    return None, "no built libphotonmap: set $PHOTONMAP_BUILD_DIR or build <repo>/build*"
+        return sorted(found, key=lambda p: (p / "libphotonmap" / "libphotonmap.so").stat().st_mtime,
+                      reverse=True), ""
+    return [], "no built libphotonmap: set $PHOTONMAP_BUILD_DIR or build <repo>/build*"
 
 
 def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
@@ -43,16 +47,22 @@ def run(cmd: list[str], **kw) -> subprocess.CompletedProcess:
 
 @pytest.fixture(scope="module")
 def installed_prefix(tmp_path_factory) -> Path:
-    build, why = find_build_dir()
-    if build is None:
+    builds, why = find_build_dirs()
+    if not builds:
         pytest.skip(why)
     if shutil.which("cmake") is None:
         pytest.skip("cmake not found")
-    if not (build / "libphotonmap" / "libphotonmap.so").exists():
-        pytest.skip(f"{build}: libphotonmap not built yet")
-    prefix = tmp_path_factory.mktemp("photonmap-prefix")
-    run(["cmake", "--install", str(build), "--prefix", str(prefix)])
-    return prefix
+    # Without $PHOTONMAP_BUILD_DIR, the newest build dir whose install works
+    # (`cmake --install` needs every target of that dir built).
+    failures = []
+    for build in builds:
+        prefix = tmp_path_factory.mktemp("photonmap-prefix")
+        r = subprocess.run(["cmake", "--install", str(build), "--prefix", str(prefix)], capture_output=True,
+                           text=True, timeout=300)
+        if r.returncode == 0:
+            return prefix
+        failures.append(f"cmake --install {build} failed ({r.returncode}):\n{r.stdout[-2000:]}\n{r.stderr[-2000:]}")
+    pytest.fail("\n\n".join(failures))
 
 
 def test_install_tree_is_a_cmake_package(installed_prefix):
