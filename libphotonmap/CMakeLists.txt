@@ -34,6 +34,7 @@ add_library(photonmap SHARED
   src/scene/material.cpp
   src/scene/material_mapping.cpp
   src/scene/scene.cpp
+  src/settings/quality.cpp
   src/settings/settings_json.cpp
 )
 add_library(photonmap::photonmap ALIAS photonmap)

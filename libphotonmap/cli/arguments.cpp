@@ -1,6 +1,7 @@
 #include "arguments.hpp"
 
 #include <photonmap/error.hpp>
+#include <photonmap/quality.hpp>
 #include <photonmap/settings_io.hpp>
 
 #include <map>
@@ -41,6 +42,7 @@ void set_any(RenderCommand& rc, const std::string& flag, const std::string& fiel
 std::string usage() {
     return R"(usage:
   photonmap render SCENE [--out F.exr] [--png F.png | --no-png] [--png-layer L]
+                         [--quality preview|default|final]
                          [--width N] [--height N] [--spp N] [--camera N]
                          [--global-photons N] [--caustic-photons N] [--k N]
                          [--gather-rays N] [--area-samples N] [--max-depth N]
@@ -75,6 +77,9 @@ Command parse_arguments(int argc, char** argv) {
     if (args[0] != "render") throw SettingsError("unknown command '" + args[0] + "'\n" + usage());
 
     RenderCommand rc;
+    // A preset sets the baseline wherever --quality appears; other flags override it.
+    for (std::size_t i = 1; i + 1 < args.size(); ++i)
+        if (args[i] == "--quality") apply_quality(args[i + 1], rc.photons, rc.render);
     for (std::size_t i = 1; i < args.size(); ++i) {
         const std::string& a = args[i];
         auto value = [&]() -> const std::string& {
@@ -88,6 +93,7 @@ Command parse_arguments(int argc, char** argv) {
         else if (a == "--reference") rc.reference = value();
         else if (a == "--regions") rc.regions = value();
         else if (a == "--quiet") rc.quiet = true;
+        else if (a == "--quality") value(); // applied above
         else if (a == "--camera") {
             const std::string& v = value();
             try {

@@ -5,25 +5,6 @@
 
 #include <cmath>
 
-namespace {
-
-// Box-filters the 512^2 reference down by an integer factor (the same pixel
-// footprint the low-resolution render integrates over).
-pm::Image downsample(const pm::Image& src, int factor) {
-    pm::Image out(src.width / factor, src.height / factor);
-    for (int y = 0; y < out.height; ++y)
-        for (int x = 0; x < out.width; ++x)
-            for (int c = 0; c < 3; ++c) {
-                double s = 0.0;
-                for (int dy = 0; dy < factor; ++dy)
-                    for (int dx = 0; dx < factor; ++dx)
-                        s += src.rgb[(std::size_t(y * factor + dy) * src.width + std::size_t(x * factor + dx)) * 3 + c];
-                out.rgb[(std::size_t(y) * out.width + x) * 3 + c] = float(s / (factor * factor));
-            }
-    return out;
-}
-
-} // namespace
 
 TEST(CornellReference, RegionMeansMatchTheReference) {
     const std::string dir = PHOTONMAP_SCENES_DIR "/cornell-glass/";
@@ -38,7 +19,7 @@ TEST(CornellReference, RegionMeansMatchTheReference) {
         EXPECT_TRUE(pm::all_finite_non_negative(frame.layer(l))) << pm::to_string(l);
     }
     const pm::Image& img = frame.layer(pm::Layer::combined);
-    const pm::Image ref = downsample(pm::read_exr(dir + "reference.exr"), 4);
+    const pm::Image ref = pm::downsample(pm::read_exr(dir + "reference.exr"), 4);
 
     // Tolerances: the reference's own noise is ~1% of a region mean. Photon
     // mapping is biased by the finite gather radius: walls and floor measured

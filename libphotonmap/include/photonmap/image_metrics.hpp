@@ -20,6 +20,10 @@ glm::dvec3 mean_rgb(const Image& image, const PixelRect& rect);
 glm::dvec3 mean_rgb(const Image& image);
 // True when every value is finite and >= 0.
 bool all_finite_non_negative(const Image& image);
+// Box-filters by an integer factor: a reference at 512^2 becomes the pixel
+// footprint of a 128^2 render with factor 4. Throws pm::Error when the size
+// is not a multiple of the factor.
+Image downsample(const Image& image, int factor);
 
 } // namespace pm
 

@@ -67,6 +67,26 @@ glm::dvec3 mean_rgb(const Image& img, const PixelRect& rect) {
 
 glm::dvec3 mean_rgb(const Image& img) { return mean_rgb(img, PixelRect{0, 0, img.width, img.height}); }
 
+Image downsample(const Image& src, int factor) {
+    if (factor < 1 || src.width % factor || src.height % factor)
+        throw Error("cannot downsample " + std::to_string(src.width) + "x" + std::to_string(src.height) + " by " +
+                    std::to_string(factor));
+    Image out(src.width / factor, src.height / factor);
+    const double norm = 1.0 / (double(factor) * factor);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                double s = 0.0;
+                for (int dy = 0; dy < factor; ++dy)
+                    for (int dx = 0; dx < factor; ++dx)
+                        s += src.rgb[(std::size_t(y * factor + dy) * std::size_t(src.width) +
+                                      std::size_t(x * factor + dx)) * 3 + std::size_t(c)];
+                out.rgb[(std::size_t(y) * std::size_t(out.width) + std::size_t(x)) * 3 + std::size_t(c)] =
+                    float(s * norm);
+            }
+    return out;
+}
+
 bool all_finite_non_negative(const Image& img) {
     return std::all_of(img.rgb.begin(), img.rgb.end(), [](float v) { return std::isfinite(v) && v >= 0.0f; });
 }

@@ -1,0 +1,13 @@
+add_executable(accuracy_vs_time accuracy_vs_time.cpp bench_grid.cpp)
+target_link_libraries(accuracy_vs_time PRIVATE photonmap)
+
+# CI smoke: tiny grid at 128x128; fails unless error falls as photons grow.
+if(PHOTONMAP_BUILD_TESTS)
+  add_test(NAME bench_smoke
+    COMMAND accuracy_vs_time --smoke
+      --scene ${PROJECT_SOURCE_DIR}/scenes/cornell-glass/cornell-glass.gltf
+      --reference ${PROJECT_SOURCE_DIR}/scenes/cornell-glass/reference.exr
+      --regions ${PROJECT_SOURCE_DIR}/scenes/cornell-glass/regions.json
+      --out ${CMAKE_BINARY_DIR}/bench_smoke.csv)
+  set_tests_properties(bench_smoke PROPERTIES LABELS "bench" TIMEOUT 600)
+endif()
