@@ -10,11 +10,9 @@ from __future__ import annotations
 
 import glob
 import os
-import shutil
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.error
 import urllib.request
@@ -180,14 +178,3 @@ def pytest_sessionfinish(session, exitstatus):
     if code and exitstatus == 0 and _counts["passed"] == 0 and _counts["skipped"] > 0 and not _counts["failed"]:
         session.exitstatus = int(code)
 
-
-def which(*names: str) -> str | None:
-    for n in names:
-        p = shutil.which(n)
-        if p:
-            return p
-    return None
-
-
-def make_tmp_dir(prefix: str) -> Path:
-    return Path(tempfile.mkdtemp(prefix=prefix))
