@@ -1,0 +1,45 @@
+# photonmapd: the HTTP render service (issue 3, docs/api.md).
+find_package(PkgConfig REQUIRED)
+# No CMake config ships with Debian's httplib; its .pc adds the SSL/zlib/brotli
+# defines without which the compiled library's class layouts differ (segfault).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(OpenSSL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Everything but the HTTP front end, so unit tests link it without httplib.
+add_library(photonmapd_core STATIC
+  src/api_error.cpp
+  src/camera_path.cpp
+  src/content_hash.cpp
+  src/frame_job.cpp
+  src/gltf_precheck.cpp
+  src/map_cache.cpp
+  src/metrics.cpp
+  src/path_store.cpp
+  src/query_params.cpp
+  src/render_queue.cpp
+  src/router.cpp
+  src/scene_builder.cpp
+  src/scene_resource.cpp
+  src/scene_store.cpp
+  src/service_config.cpp
+  src/handlers/frame_handlers.cpp
+  src/handlers/ops_handlers.cpp
+  src/handlers/path_handlers.cpp
+  src/handlers/scene_handlers.cpp
+)
+target_include_directories(photonmapd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(photonmapd_core
+  PUBLIC photonmap nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE OpenSSL::Crypto)
+target_compile_options(photonmapd_core PRIVATE -Wall -Wextra)
+
+# The one translation unit that includes httplib.h is http_server.cpp.
+add_executable(photonmapd src/main.cpp src/http_server.cpp)
+target_link_libraries(photonmapd PRIVATE photonmapd_core PkgConfig::HTTPLIB)
+target_compile_options(photonmapd PRIVATE -Wall -Wextra)
+target_compile_definitions(photonmapd PRIVATE
+  PHOTONMAP_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/clients/web")
+
+install(TARGETS photonmapd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,139 @@
+// GET /v1/scenes/{id}/frame: one frame from the cached photon maps. The same
+// code serves the frames of camera paths (path_handlers.cpp).
+#include "frame_handlers.hpp"
+#include "../api_error.hpp"
+#include "../frame_job.hpp"
+
+#include <photonmap/error.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <future>
+
+namespace pmd {
+
+namespace {
+
+std::string ms(double seconds) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", seconds * 1000.0);
+    return buf;
+}
+
+AssetsPtr acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s, bool& hit, double& waited_s) {
+    try {
+        const auto wait = std::chrono::milliseconds(std::llround(wait_s * 1000.0));
+        MapCache::Acquired a = ctx.cache.acquire(id, wait);
+        hit = a.hit;
+        waited_s = a.waited_s;
+        return a.assets;
+    } catch (const NotReady& e) {
+        const int retry = e.progress >= 0.5 ? 1 : 2;
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "the photon maps of scene %s are still %s (%.0f%%); retry later", id.c_str(),
+                      to_string(e.status), e.progress * 100.0);
+        throw ApiError(503, "not_ready", msg, {{"Retry-After", std::to_string(retry)}});
+    } catch (const BuildFailed& e) {
+        if (e.code == "cancelled")
+            throw ApiError(503, "not_ready", "the build was cancelled: " + std::string(e.what()), {{"Retry-After", "1"}});
+        if (e.code == "invalid_scene") throw ApiError(422, "invalid_scene", e.what());
+        throw ApiError(500, "internal", std::string("the build failed: ") + e.what());
+    }
+}
+
+} // namespace
+
+std::optional<pm::Camera> check_camera(const StoredScene& stored, const CameraSpec& spec) {
+    if (const auto* look = std::get_if<LookAtCamera>(&spec)) {
+        try {
+            return pm::Camera::look_at(look->eye, look->target, look->up, look->yfov);
+        } catch (const pm::SettingsError& e) {
+            throw QueryError("eye", e.what());
+        }
+    }
+    // The scene's camera N, checked against the analysis stored at upload so
+    // that a bad index never starts a build. Without cameras in the file the
+    // library provides a default camera 0.
+    const std::size_t index = std::get<SceneCamera>(spec).index;
+    const std::size_t count = std::max<std::size_t>(1, stored.summary.value("cameras", std::size_t(0)));
+    if (index >= count)
+        throw QueryError("camera", "camera: index " + std::to_string(index) + " out of range (the scene has " +
+                                       std::to_string(count) + ")");
+    return std::nullopt;
+}
+
+HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const FrameQuery& query,
+                         const std::optional<pm::Camera>& path_camera) {
+    // Validate the camera before anything is built or queued.
+    std::optional<pm::Camera> camera = path_camera ? path_camera : check_camera(stored, query.camera);
+
+    bool hit = false;
+    double waited_s = 0.0;
+    AssetsPtr assets = acquire_assets(ctx, stored.id, query.wait_seconds, hit, waited_s);
+
+    auto job = std::make_shared<FrameJob>();
+    // A scene camera comes from the loaded scene: exactly what the library renders.
+    job->camera = camera ? *camera : assets->scene->camera(std::get<SceneCamera>(query.camera).index);
+    job->assets = std::move(assets);
+    job->settings = query.render;
+    job->layer = query.layer;
+    job->format = query.format;
+    job->exposure = query.exposure;
+    std::future<FrameResult> result = job->promise.get_future();
+
+    try {
+        ctx.renders.submit({[job] { job->run(); }, job->cancel});
+    } catch (const QueueFull& e) {
+        ctx.metrics.renders_rejected.inc();
+        throw ApiError(429, "queue_full",
+                       "the render queue is full (" + std::to_string(ctx.renders.capacity()) +
+                           " waiting); retry after " + std::to_string(e.retry_after_s) + " s",
+                       {{"Retry-After", std::to_string(e.retry_after_s)}});
+    }
+
+    const auto timeout = std::chrono::duration<double>(ctx.config.request_timeout);
+    if (result.wait_for(timeout) != std::future_status::ready) {
+        job->cancel->cancel();
+        ctx.metrics.renders_cancelled.inc();
+        throw ApiError(503, "timeout", "the frame took longer than the request timeout of " +
+                                           ms(ctx.config.request_timeout) + " ms",
+                       {{"Retry-After", "5"}});
+    }
+    FrameResult frame;
+    try {
+        frame = result.get();
+    } catch (const LayerAbsent& e) {
+        throw ApiError(409, "conflict", e.what());
+    } catch (const pm::Cancelled&) {
+        ctx.metrics.renders_cancelled.inc();
+        throw ApiError(503, "not_ready", "the render was cancelled (the server is shutting down)", {{"Retry-After", "1"}});
+    } catch (const std::future_error&) {
+        ctx.metrics.renders_cancelled.inc();
+        throw ApiError(503, "not_ready", "the render was dropped (the server is shutting down)", {{"Retry-After", "1"}});
+    }
+    ctx.metrics.frames_rendered.inc();
+
+    HttpResponse r;
+    r.status = 200;
+    r.content_type = frame.content_type;
+    r.body = std::move(frame.bytes);
+    std::string timing = "queue;dur=" + ms(frame.queue_s) + ", gather;dur=" + ms(frame.gather_s) +
+                         ", encode;dur=" + ms(frame.encode_s);
+    if (!hit) timing = "build;dur=" + ms(waited_s) + ", " + timing;
+    r.header("Server-Timing", timing);
+    r.header("X-Photonmap-Cache", hit ? "hit" : "miss");
+    r.header("X-Photonmap-Scene", stored.id);
+    r.header("X-Photonmap-Layers", frame.layers);
+    return r;
+}
+
+void register_frame_routes(Router& router, ServiceContext& ctx) {
+    router.add("GET", "/v1/scenes/{id}/frame", [&ctx](const HttpRequest& req) {
+        const StoredScene stored = require_scene(ctx, req.param("id"));
+        const FrameQuery query = parse_frame_query(req.query, ctx.config.limits, true);
+        return serve_frame(ctx, stored, query, std::nullopt);
+    });
+}
+
+} // namespace pmd

@@ -1,0 +1,115 @@
+// POST/GET/DELETE /v1/scenes: uploads, their status, their removal.
+#include "service_context.hpp"
+#include "../api_error.hpp"
+#include "../content_hash.hpp"
+#include "../gltf_precheck.hpp"
+#include "../query_params.hpp"
+#include "../scene_builder.hpp"
+#include "../scene_resource.hpp"
+
+#include <photonmap/error.hpp>
+
+#include <chrono>
+#include <ctime>
+
+namespace pmd {
+
+namespace {
+
+std::string now_iso8601() {
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t t = std::chrono::system_clock::to_time_t(now);
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[40];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+    char out[48];
+    std::snprintf(out, sizeof out, "%s.%03dZ", buf, int(ms));
+    return out;
+}
+
+nlohmann::json resource_of(const ServiceContext& ctx, const StoredScene& s) {
+    return scene_resource(s, ctx.cache.info(s.id), ctx.cache.record(s.id));
+}
+
+HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
+    const std::string type = req.header("content-type");
+    if (!is_scene_media_type(type))
+        throw ApiError(415, "unsupported_media_type",
+                       "Content-Type '" + type + "': send model/gltf-binary (GLB) or model/gltf+json (glTF)");
+    // httplib enforces the limit for Content-Length bodies; this catches chunked ones.
+    if (req.body.size() > ctx.config.limits.max_body_bytes)
+        throw ApiError(413, "payload_too_large",
+                       "body of " + std::to_string(req.body.size()) + " bytes exceeds the limit of " +
+                           std::to_string(ctx.config.limits.max_body_bytes) + " (--max-body-bytes)");
+    const pm::PhotonSettings settings = parse_photon_query(req.query, ctx.config.limits);
+    const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size());
+
+    // Refuse external references before the loader could follow them.
+    check_self_contained(bytes);
+    const std::string id = scene_id(bytes, settings);
+
+    int status = 200;
+    if (!ctx.scenes.get(id)) {
+        const std::shared_ptr<const pm::Scene> scene = load_upload(bytes, "upload");
+        StoredScene stored;
+        stored.id = id;
+        stored.photon_settings = settings;
+        stored.summary = summarize(*scene);
+        stored.upload_bytes = bytes.size();
+        stored.created = now_iso8601();
+        const bool created = ctx.scenes.put(stored, bytes);
+        if (created) {
+            status = 202;
+            ctx.metrics.scenes_uploaded.inc();
+        }
+        ctx.cache.ensure(id, created ? scene : nullptr);
+    } else {
+        ctx.cache.ensure(id); // rebuilds maps evicted or lost in a restart
+    }
+    const std::optional<StoredScene> stored = ctx.scenes.get(id);
+    if (!stored) throw ApiError(409, "conflict", "scene " + id + " was deleted while being uploaded");
+    HttpResponse r = json_response(status, resource_of(ctx, *stored).dump());
+    r.header("Location", "/v1/scenes/" + id);
+    return r;
+}
+
+} // namespace
+
+StoredScene require_scene(const ServiceContext& ctx, const std::string& id) {
+    std::optional<StoredScene> s = is_valid_id(id) ? ctx.scenes.get(id) : std::nullopt;
+    if (!s) throw ApiError(404, "not_found", "no scene with id '" + id + "'");
+    return *s;
+}
+
+void register_scene_routes(Router& router, ServiceContext& ctx) {
+    router.add("POST", "/v1/scenes", [&ctx](const HttpRequest& req) { return post_scene(ctx, req); });
+
+    router.add("GET", "/v1/scenes", [&ctx](const HttpRequest&) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const StoredScene& s : ctx.scenes.list()) list.push_back(resource_of(ctx, s));
+        return json_response(200, nlohmann::json{{"scenes", list}}.dump());
+    });
+
+    // Asking for one scene counts as using it: maps evicted or lost in a
+    // restart are rebuilt in the background, so a client polling for "ready"
+    // gets there. The listing above only reports.
+    router.add("GET", "/v1/scenes/{id}", [&ctx](const HttpRequest& req) {
+        const StoredScene stored = require_scene(ctx, req.param("id"));
+        if (!ctx.cache.info(stored.id)) ctx.cache.ensure(stored.id);
+        return json_response(200, resource_of(ctx, stored).dump());
+    });
+
+    router.add("DELETE", "/v1/scenes/{id}", [&ctx](const HttpRequest& req) {
+        const std::string id = require_scene(ctx, req.param("id")).id;
+        ctx.scenes.remove(id);
+        ctx.cache.erase(id); // renders in flight keep their own hold on the maps
+        ctx.paths.forget_scene(id);
+        HttpResponse r;
+        r.status = 204;
+        return r;
+    });
+}
+
+} // namespace pmd

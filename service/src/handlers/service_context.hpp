@@ -1,0 +1,39 @@
+#pragma once
+// What the handlers work with: references to the service's parts, each owned
+// by main. Handlers hold no state of their own.
+#include "../map_cache.hpp"
+#include "../metrics.hpp"
+#include "../path_store.hpp"
+#include "../render_queue.hpp"
+#include "../router.hpp"
+#include "../scene_store.hpp"
+#include "../service_config.hpp"
+
+namespace pmd {
+
+struct ServiceContext {
+    const ServiceConfig& config;
+    SceneStore& scenes;
+    PathStore& paths;
+    MapCache& cache;
+    RenderQueue& renders;
+    Metrics& metrics;
+};
+
+// Each registers its group of routes (docs/api.md).
+void register_scene_routes(Router& router, ServiceContext& ctx);
+void register_frame_routes(Router& router, ServiceContext& ctx);
+void register_path_routes(Router& router, ServiceContext& ctx);
+void register_ops_routes(Router& router, ServiceContext& ctx);
+
+inline void register_routes(Router& router, ServiceContext& ctx) {
+    register_scene_routes(router, ctx);
+    register_frame_routes(router, ctx);
+    register_path_routes(router, ctx);
+    register_ops_routes(router, ctx);
+}
+
+// The stored scene or a 404 ApiError.
+StoredScene require_scene(const ServiceContext& ctx, const std::string& id);
+
+} // namespace pmd

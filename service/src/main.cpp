@@ -1,0 +1,141 @@
+// photonmapd: the HTTP render service. Wires the parts together, prints the
+// bound address, and shuts down cleanly on SIGTERM/SIGINT: stop accepting,
+// cancel builds and renders in flight, let open requests answer, exit 0.
+#include "handlers/service_context.hpp"
+#include "http_server.hpp"
+#include "map_cache.hpp"
+#include "metrics.hpp"
+#include "path_store.hpp"
+#include "render_queue.hpp"
+#include "router.hpp"
+#include "scene_builder.hpp"
+#include "scene_store.hpp"
+#include "service_config.hpp"
+
+#include <photonmap/version.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <pthread.h>
+#include <thread>
+
+namespace {
+
+#ifndef PHOTONMAP_DEFAULT_WEB_DIR
+#define PHOTONMAP_DEFAULT_WEB_DIR ""
+#endif
+
+std::string human_bytes(std::size_t b) {
+    char buf[32];
+    if (b >= (std::size_t(1) << 30)) std::snprintf(buf, sizeof buf, "%.1f GiB", double(b) / double(1 << 30));
+    else std::snprintf(buf, sizeof buf, "%.1f MiB", double(b) / double(1 << 20));
+    return buf;
+}
+
+int run(pmd::ServiceConfig config) {
+    using namespace pmd;
+    // Block the shutdown signals in every thread; main waits for them below.
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGTERM);
+    sigaddset(&signals, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    Metrics metrics;
+    SceneStore scenes(config.data_dir);
+    for (const std::string& w : scenes.startup_warnings()) std::fprintf(stderr, "photonmapd: warning: %s\n", w.c_str());
+    PathStore paths(scenes);
+    MapCache cache({config.cache_bytes, config.build_threads}, make_scene_builder(scenes, metrics, {}), metrics);
+    RenderQueue renders(config.render_threads, config.queue_length);
+
+    metrics.add_gauge("photonmap_cache_bytes", "Bytes of scenes and photon maps held in memory",
+                      [&] { return double(cache.bytes()); });
+    metrics.add_gauge("photonmap_cache_budget_bytes", "The cache's byte budget", [&] { return double(cache.budget()); });
+    metrics.add_gauge("photonmap_cache_entries", "Scenes in the cache (any status)", [&] { return double(cache.entries()); });
+    metrics.add_gauge("photonmap_builds_in_progress", "Builds running now", [&] { return double(cache.builds_in_progress()); });
+    metrics.add_gauge("photonmap_render_queue_waiting", "Frames waiting for a render worker", [&] { return double(renders.waiting()); });
+    metrics.add_gauge("photonmap_renders_running", "Frames being rendered now", [&] { return double(renders.running()); });
+    metrics.add_gauge("photonmap_scenes_stored", "Scenes in the data directory", [&] { return double(scenes.size()); });
+
+    Router router(&metrics);
+    ServiceContext ctx{config, scenes, paths, cache, renders, metrics};
+    register_routes(router, ctx);
+
+    HttpServerOptions http;
+    http.host = config.host;
+    http.port = config.port;
+    http.threads = config.http_threads;
+    http.max_body_bytes = config.limits.max_body_bytes;
+    http.io_timeout_s = config.request_timeout;
+    http.keep_alive_timeout_s = config.keep_alive_timeout;
+    http.web_dir = config.web_dir;
+    if (config.log_requests) {
+        static std::mutex log_mutex;
+        http.access_log = [](const std::string& method, const std::string& path, int status, std::size_t bytes) {
+            std::lock_guard lock(log_mutex);
+            std::fprintf(stderr, "photonmapd: %s %s -> %d (%zu bytes)\n", method.c_str(), path.c_str(), status, bytes);
+        };
+    }
+    HttpServer server(http, router);
+    const int port = server.bind();
+
+    std::fprintf(stderr,
+                 "photonmapd %s: data dir %s (%zu scenes), cache budget %s, %d render worker(s), queue %zu, "
+                 "%d HTTP threads, %d build thread(s)\n",
+                 pm::kVersion, config.data_dir.string().c_str(), scenes.size(), human_bytes(config.cache_bytes).c_str(),
+                 config.render_threads, config.queue_length, config.http_threads, config.build_threads);
+    std::fprintf(stderr,
+                 "photonmapd: limits: body %s, %llu pixels, %d spp, %llu photons, wait %.0f s, timeout %.0f s; web %s\n",
+                 human_bytes(config.limits.max_body_bytes).c_str(), (unsigned long long)config.limits.max_pixels,
+                 config.limits.max_spp, (unsigned long long)config.limits.max_photons, config.limits.max_wait_seconds,
+                 config.request_timeout, config.web_dir.empty() ? "off" : config.web_dir.string().c_str());
+    std::printf("listening on http://%s:%d\n", config.host.c_str(), port);
+    std::fflush(stdout);
+
+    const pthread_t main_thread = pthread_self();
+    std::atomic<bool> served{false};
+    std::thread serving([&] {
+        server.serve();
+        served = true;
+        pthread_kill(main_thread, SIGTERM); // serve() ended by itself: shut down too
+    });
+
+    int sig = 0;
+    sigwait(&signals, &sig);
+    std::fprintf(stderr, "photonmapd: %s received, shutting down\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    server.stop();      // no new connections
+    cache.shutdown();   // cancel builds; frames waiting for them answer 503
+    renders.shutdown(); // cancel renders; their requests answer 503
+    // A signal that came before the listener was up found nothing to stop.
+    while (!served) {
+        server.stop();
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    serving.join();     // open requests have answered
+    std::fprintf(stderr, "photonmapd: stopped\n");
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    pmd::ServiceConfig config;
+    if (std::filesystem::is_directory(PHOTONMAP_DEFAULT_WEB_DIR)) config.web_dir = PHOTONMAP_DEFAULT_WEB_DIR;
+    try {
+        if (!pmd::parse_command_line(argc, argv, config)) return 0;
+    } catch (const pmd::UsageError& e) {
+        std::fprintf(stderr, "photonmapd: %s\n", e.what());
+        return 64;
+    }
+    try {
+        return run(std::move(config));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "photonmapd: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,288 @@
+#include "map_cache.hpp"
+
+#include <photonmap/error.hpp>
+
+namespace pmd {
+
+const char* to_string(BuildStatus s) {
+    switch (s) {
+    case BuildStatus::queued: return "queued";
+    case BuildStatus::building: return "building";
+    case BuildStatus::ready: return "ready";
+    case BuildStatus::failed: return "failed";
+    }
+    return "unknown";
+}
+
+struct MapCache::Entry final : BuildContext {
+    std::string id;
+    std::shared_ptr<const pm::Scene> preloaded;
+    pm::CancelToken cancel;
+    std::promise<AssetsPtr> promise;
+    std::shared_future<AssetsPtr> future = promise.get_future().share();
+
+    // Guarded by MapCache::m_mutex.
+    BuildStatus status = BuildStatus::queued;
+    std::string error_code, error_message;
+    AssetsPtr assets;
+    std::size_t bytes = 0;
+    std::list<std::string>::iterator lru;
+
+    // Written by the build thread, read by status requests.
+    mutable std::mutex progress_mutex;
+    double progress = 0.0;
+    std::string phase = "queued";
+
+    const pm::CancelToken& cancel_token() const override { return cancel; }
+    void report(std::string_view p, double overall) override {
+        std::lock_guard lock(progress_mutex);
+        phase = p;
+        if (overall > progress) progress = overall > 1.0 ? 1.0 : overall;
+    }
+};
+
+namespace {
+
+// Sorts a failed build's exception into an error code and message.
+void describe(std::exception_ptr ep, std::string& code, std::string& message) {
+    try {
+        std::rethrow_exception(ep);
+    } catch (const pm::Cancelled&) {
+        code = "cancelled";
+        message = "the build was cancelled";
+    } catch (const pm::SceneError& e) {
+        code = "invalid_scene";
+        message = e.what();
+    } catch (const pm::SettingsError& e) {
+        code = "invalid_scene";
+        message = e.what();
+    } catch (const std::bad_alloc&) {
+        code = "internal";
+        message = "out of memory while building the photon maps";
+    } catch (const std::exception& e) {
+        code = "internal";
+        message = e.what();
+    } catch (...) {
+        code = "internal";
+        message = "unknown error while building the photon maps";
+    }
+}
+
+} // namespace
+
+MapCache::MapCache(Options options, BuildFunction build, Metrics& metrics)
+    : m_options(options), m_build(std::move(build)), m_metrics(metrics) {
+    const int n = options.build_threads < 1 ? 1 : options.build_threads;
+    for (int i = 0; i < n; ++i) m_threads.emplace_back([this] { build_loop(); });
+}
+
+MapCache::~MapCache() { shutdown(); }
+
+MapCache::EntryPtr MapCache::create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded) {
+    auto e = std::make_shared<Entry>();
+    e->id = id;
+    e->preloaded = std::move(preloaded);
+    e->lru = m_lru.insert(m_lru.end(), id);
+    m_entries[id] = e;
+    m_pending.push_back(e);
+    m_cv.notify_one();
+    return e;
+}
+
+void MapCache::touch_locked(Entry& e) { m_lru.splice(m_lru.end(), m_lru, e.lru); }
+
+void MapCache::remove_locked(const std::string& id) {
+    const auto it = m_entries.find(id);
+    if (it == m_entries.end()) return;
+    Entry& e = *it->second;
+    if (e.status == BuildStatus::ready) m_bytes -= e.bytes;
+    m_lru.erase(e.lru);
+    m_entries.erase(it);
+}
+
+void MapCache::evict_locked(const Entry* keep) {
+    for (auto it = m_lru.begin(); m_bytes > m_options.budget_bytes && it != m_lru.end();) {
+        const Entry& e = *m_entries.at(*it);
+        if (&e == keep || e.status != BuildStatus::ready) {
+            ++it;
+            continue;
+        }
+        const std::string id = *it++; // remove_locked erases the node `it` pointed at
+        remove_locked(id);
+        m_metrics.cache_evictions.inc();
+    }
+}
+
+void MapCache::ensure(const std::string& id, std::shared_ptr<const pm::Scene> preloaded) {
+    std::lock_guard lock(m_mutex);
+    if (m_stopping) return;
+    const auto it = m_entries.find(id);
+    if (it != m_entries.end()) {
+        if (it->second->status != BuildStatus::failed) {
+            touch_locked(*it->second);
+            return;
+        }
+        remove_locked(id); // retry a failed build
+    }
+    create_locked(id, std::move(preloaded));
+}
+
+MapCache::Acquired MapCache::acquire(const std::string& id, std::chrono::milliseconds wait) {
+    EntryPtr e;
+    {
+        std::lock_guard lock(m_mutex);
+        if (m_stopping) throw BuildFailed("cancelled", "the server is shutting down");
+        const auto it = m_entries.find(id);
+        if (it != m_entries.end() && it->second->status == BuildStatus::ready) {
+            touch_locked(*it->second);
+            m_metrics.cache_hits.inc();
+            return {it->second->assets, true, 0.0};
+        }
+        m_metrics.cache_misses.inc();
+        if (it == m_entries.end()) e = create_locked(id, nullptr);
+        else {
+            e = it->second;
+            touch_locked(*e);
+            if (e->status == BuildStatus::failed) throw BuildFailed(e->error_code, e->error_message);
+        }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    if (e->future.wait_for(wait) != std::future_status::ready) {
+        std::lock_guard lock(m_mutex);
+        std::lock_guard progress_lock(e->progress_mutex);
+        throw NotReady(e->status, e->progress);
+    }
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    try {
+        return {e->future.get(), false, waited};
+    } catch (...) {
+        std::string code, message;
+        describe(std::current_exception(), code, message);
+        throw BuildFailed(code, message);
+    }
+}
+
+std::optional<CacheEntryInfo> MapCache::info(const std::string& id) const {
+    std::lock_guard lock(m_mutex);
+    const auto it = m_entries.find(id);
+    if (it == m_entries.end()) return std::nullopt;
+    const Entry& e = *it->second;
+    CacheEntryInfo i;
+    i.status = e.status;
+    i.error_code = e.error_code;
+    i.error_message = e.error_message;
+    i.cached = e.status == BuildStatus::ready;
+    std::lock_guard progress_lock(e.progress_mutex);
+    i.progress = e.status == BuildStatus::ready ? 1.0 : e.progress;
+    i.phase = e.status == BuildStatus::ready ? "" : e.phase;
+    return i;
+}
+
+std::optional<BuildRecord> MapCache::record(const std::string& id) const {
+    std::lock_guard lock(m_mutex);
+    const auto it = m_records.find(id);
+    if (it == m_records.end()) return std::nullopt;
+    return it->second;
+}
+
+void MapCache::erase(const std::string& id) {
+    std::lock_guard lock(m_mutex);
+    const auto it = m_entries.find(id);
+    if (it != m_entries.end()) it->second->cancel.cancel();
+    remove_locked(id);
+    m_records.erase(id);
+}
+
+void MapCache::shutdown() {
+    {
+        std::lock_guard lock(m_mutex);
+        if (m_stopping && m_threads.empty()) return;
+        m_stopping = true;
+        for (auto& [id, e] : m_entries) e->cancel.cancel();
+        for (auto& e : m_pending) e->cancel.cancel();
+    }
+    m_cv.notify_all();
+    for (std::thread& t : m_threads)
+        if (t.joinable()) t.join();
+    m_threads.clear();
+}
+
+std::size_t MapCache::bytes() const {
+    std::lock_guard lock(m_mutex);
+    return m_bytes;
+}
+
+std::size_t MapCache::entries() const {
+    std::lock_guard lock(m_mutex);
+    return m_entries.size();
+}
+
+std::size_t MapCache::builds_in_progress() const {
+    std::lock_guard lock(m_mutex);
+    return m_building;
+}
+
+void MapCache::build_loop() {
+    for (;;) {
+        EntryPtr e;
+        {
+            std::unique_lock lock(m_mutex);
+            m_cv.wait(lock, [&] { return m_stopping || !m_pending.empty(); });
+            if (m_pending.empty()) return; // stopping and drained
+            e = std::move(m_pending.front());
+            m_pending.pop_front();
+            if (e->cancel.is_cancelled()) {
+                e->status = BuildStatus::failed;
+                e->error_code = "cancelled";
+                e->error_message = "the build was cancelled";
+                lock.unlock();
+                e->promise.set_exception(std::make_exception_ptr(pm::Cancelled()));
+                continue;
+            }
+            e->status = BuildStatus::building;
+            ++m_building;
+        }
+        run_build(e);
+    }
+}
+
+void MapCache::run_build(const EntryPtr& e) {
+    m_metrics.builds_started.inc();
+    AssetsPtr assets;
+    std::exception_ptr error;
+    try {
+        assets = m_build(e->id, std::move(e->preloaded), *e);
+        if (!assets) throw std::runtime_error("the build produced nothing");
+    } catch (...) {
+        error = std::current_exception();
+    }
+
+    std::unique_lock lock(m_mutex);
+    --m_building;
+    const auto it = m_entries.find(e->id);
+    const bool current = it != m_entries.end() && it->second == e; // not erased meanwhile
+    if (!error) {
+        e->assets = assets;
+        e->bytes = assets->bytes();
+        e->status = BuildStatus::ready;
+        if (current) {
+            m_bytes += e->bytes;
+            m_records[e->id] = assets->record;
+            evict_locked(e.get());
+        }
+        lock.unlock();
+        m_metrics.builds_finished.inc();
+        e->promise.set_value(std::move(assets));
+        return;
+    }
+    describe(error, e->error_code, e->error_message);
+    e->status = BuildStatus::failed;
+    const bool cancelled = e->error_code == "cancelled";
+    // A cancelled build leaves no entry behind: the next use starts afresh.
+    if (cancelled && current) remove_locked(e->id);
+    lock.unlock();
+    (cancelled ? m_metrics.builds_cancelled : m_metrics.builds_failed).inc();
+    e->promise.set_exception(error);
+}
+
+} // namespace pmd

@@ -1,0 +1,198 @@
+#include "query_params.hpp"
+
+#include <photonmap/error.hpp>
+#include <photonmap/quality.hpp>
+#include <photonmap/settings_io.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <set>
+
+namespace pmd {
+
+namespace {
+
+// Refuses a parameter given twice: which one wins would be a guess.
+void check_unique(const QueryParams& query) {
+    std::set<std::string> seen;
+    for (const auto& [k, v] : query)
+        if (!seen.insert(k).second) throw QueryError(k, k + ": given more than once");
+}
+
+double parse_double(const std::string& parameter, const std::string& text) {
+    double v = 0.0;
+    const char* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data(), end, v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
+        throw QueryError(parameter, parameter + ": '" + text + "' is not a finite number");
+    return v;
+}
+
+std::size_t parse_index(const std::string& parameter, const std::string& text) {
+    unsigned long long v = 0;
+    const char* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data(), end, v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != end || v > 1'000'000)
+        throw QueryError(parameter, parameter + ": '" + text + "' is not an index");
+    return std::size_t(v);
+}
+
+// Library messages start with the field name ("width must be in [1, 16384]").
+std::string field_of(const std::string& message) {
+    const auto end = message.find_first_of(" :");
+    return message.substr(0, end);
+}
+
+template <class Settings>
+void validate_settings(const Settings& s) {
+    try {
+        pm::validate(s);
+    } catch (const pm::SettingsError& e) {
+        throw QueryError(field_of(e.what()), e.what());
+    }
+}
+
+// A preset is the baseline wherever `quality` appears; explicit parameters override it.
+void apply_preset(const QueryParams& query, pm::PhotonSettings& photons, pm::RenderSettings& render) {
+    for (const auto& [key, value] : query) {
+        if (key != "quality") continue;
+        try {
+            pm::apply_quality(value, photons, render);
+        } catch (const pm::SettingsError& e) {
+            throw QueryError(key, e.what());
+        }
+    }
+}
+
+} // namespace
+
+glm::vec3 parse_vec3(const std::string& parameter, const std::string& text) {
+    glm::vec3 v(0.0f);
+    std::size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+        const std::size_t comma = text.find(',', start);
+        const bool last = i == 2;
+        if (last != (comma == std::string::npos))
+            throw QueryError(parameter, parameter + ": expected three numbers x,y,z, got '" + text + "'");
+        const std::string part = text.substr(start, last ? std::string::npos : comma - start);
+        const double d = parse_double(parameter, part);
+        if (std::fabs(d) > 1e30) throw QueryError(parameter, parameter + ": component out of range");
+        v[i] = float(d);
+        start = comma + 1;
+    }
+    return v;
+}
+
+pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& limits) {
+    check_unique(query);
+    pm::PhotonSettings s;
+    pm::RenderSettings unused;
+    apply_preset(query, s, unused);
+    for (const auto& [key, value] : query) {
+        if (key == "quality") continue;
+        bool known = false;
+        try {
+            known = pm::set_field(s, key, value);
+        } catch (const pm::SettingsError& e) {
+            throw QueryError(key, e.what());
+        }
+        if (!known) {
+            std::string names;
+            for (const std::string& n : pm::photon_setting_names()) names += (names.empty() ? "" : ", ") + n;
+            throw QueryError(key, "unknown parameter '" + key + "' (quality, " + names + ")");
+        }
+    }
+    validate_settings(s);
+    for (const auto& [name, value] : {std::pair{"global_photons", s.global_photons},
+                                      std::pair{"caustic_photons", s.caustic_photons}})
+        if (value > limits.max_photons)
+            throw QueryError(name, std::string(name) + ": " + std::to_string(value) + " exceeds the limit of " +
+                                       std::to_string(limits.max_photons) + " photons (--max-photons)");
+    return s;
+}
+
+FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, bool camera_allowed) {
+    check_unique(query);
+    FrameQuery q;
+    bool has_camera_index = false, has_eye = false, has_target = false, has_up = false, has_yfov = false;
+    LookAtCamera look;
+    pm::PhotonSettings unused;
+    apply_preset(query, unused, q.render);
+    for (const auto& [key, value] : query) {
+        if (key == "quality") continue;
+        const bool camera_param = key == "camera" || key == "eye" || key == "target" || key == "up" || key == "yfov";
+        if (camera_param && !camera_allowed)
+            throw QueryError(key, key + ": a path frame takes its camera from the path");
+        if (key == "camera") {
+            q.camera = SceneCamera{parse_index(key, value)};
+            has_camera_index = true;
+        } else if (key == "eye") {
+            look.eye = parse_vec3(key, value);
+            has_eye = true;
+        } else if (key == "target") {
+            look.target = parse_vec3(key, value);
+            has_target = true;
+        } else if (key == "up") {
+            look.up = parse_vec3(key, value);
+            has_up = true;
+        } else if (key == "yfov") {
+            const double y = parse_double(key, value);
+            if (!(y > 0.0 && y < 3.14159)) throw QueryError(key, "yfov: must be in (0, pi) radians");
+            look.yfov = float(y);
+            has_yfov = true;
+        } else if (key == "layer") {
+            const auto layer = pm::layer_from_string(value);
+            if (!layer)
+                throw QueryError(key, "layer: unknown layer '" + value +
+                                          "' (combined, direct, specular, caustic, indirect, emitted, photons)");
+            q.layer = *layer;
+        } else if (key == "format") {
+            if (value == "png") q.format = ImageFormat::png;
+            else if (value == "exr") q.format = ImageFormat::exr;
+            else throw QueryError(key, "format: unknown format '" + value + "' (png, exr)");
+        } else if (key == "exposure") {
+            const double e = parse_double(key, value);
+            if (!(e > 0.0 && e <= 1e6)) throw QueryError(key, "exposure: must be in (0, 1e6]");
+            q.exposure = float(e);
+        } else if (key == "wait") {
+            const double w = parse_double(key, value);
+            if (w < 0.0) throw QueryError(key, "wait: must be >= 0 seconds");
+            q.wait_seconds = w;
+        } else {
+            bool known = false;
+            try {
+                known = pm::set_field(q.render, key, value);
+            } catch (const pm::SettingsError& e) {
+                throw QueryError(key, e.what());
+            }
+            if (!known) {
+                std::string names;
+                for (const std::string& n : pm::render_setting_names()) names += (names.empty() ? "" : ", ") + n;
+                throw QueryError(key, "unknown parameter '" + key + "' (camera, eye, target, up, yfov, layer, "
+                                      "format, exposure, wait, quality, " + names + ")");
+            }
+        }
+    }
+
+    // The camera: the scene's camera N, or a look-at pose, never both.
+    const bool any_look = has_eye || has_target || has_up || has_yfov;
+    if (any_look && has_camera_index) throw QueryError("camera", "camera: give either camera=N or eye/target, not both");
+    if (any_look) {
+        if (!has_eye) throw QueryError("eye", "eye: required with target/up/yfov");
+        if (!has_target) throw QueryError("target", "target: required with eye");
+        q.camera = look;
+    }
+
+    validate_settings(q.render);
+    const std::uint64_t pixels = std::uint64_t(q.render.width) * std::uint64_t(q.render.height);
+    if (pixels > limits.max_pixels)
+        throw QueryError("width", "width x height = " + std::to_string(pixels) + " exceeds the limit of " +
+                                      std::to_string(limits.max_pixels) + " pixels (--max-pixels)");
+    if (q.render.spp > limits.max_spp)
+        throw QueryError("spp", "spp: " + std::to_string(q.render.spp) + " exceeds the limit of " +
+                                    std::to_string(limits.max_spp) + " (--max-spp)");
+    if (q.wait_seconds > limits.max_wait_seconds) q.wait_seconds = limits.max_wait_seconds;
+    return q;
+}
+
+} // namespace pmd

@@ -1,0 +1,68 @@
+#pragma once
+// Query strings to typed settings: pure functions of the parameter list and
+// the limits, with no HTTP types, so they can be unit-tested and fuzzed alone.
+// Every failure is a QueryError naming the parameter; nothing else escapes.
+#include "http_types.hpp"
+#include "service_limits.hpp"
+
+#include <photonmap/frame.hpp>
+#include <photonmap/settings.hpp>
+
+#include <glm/vec3.hpp>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+namespace pmd {
+
+class QueryError : public std::runtime_error {
+public:
+    QueryError(std::string parameter, const std::string& message)
+        : std::runtime_error(message), m_parameter(std::move(parameter)) {}
+    // The offending query parameter ("" when the query as a whole is wrong).
+    const std::string& parameter() const { return m_parameter; }
+
+private:
+    std::string m_parameter;
+};
+
+// POST /v1/scenes: PhotonSettings field names, and `quality` (a library preset
+// whose photon part is the baseline that explicit fields override). Validated
+// by the library and against limits.max_photons.
+pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& limits);
+
+// The scene's own camera N.
+struct SceneCamera {
+    std::size_t index = 0;
+};
+// A camera given by eye and target (up defaults to +Y, yfov to 0.8 rad).
+struct LookAtCamera {
+    glm::vec3 eye{0.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float yfov = 0.8f;
+};
+using CameraSpec = std::variant<SceneCamera, LookAtCamera>;
+
+enum class ImageFormat { png, exr };
+
+struct FrameQuery {
+    CameraSpec camera = SceneCamera{};
+    pm::RenderSettings render;
+    pm::Layer layer = pm::Layer::combined;
+    ImageFormat format = ImageFormat::png;
+    float exposure = 1.0f;      // PNG only
+    double wait_seconds = 10.0; // how long to wait for a build in progress
+};
+
+// GET .../frame and path frames: camera, RenderSettings field names, `quality`
+// (the preset's render part as baseline), layer, format, exposure, wait.
+// With camera_allowed false (a path frame,
+// whose pose comes from the path) any camera parameter is an error.
+FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, bool camera_allowed = true);
+
+// "x,y,z" -> vec3 of finite numbers; throws QueryError naming `parameter`.
+glm::vec3 parse_vec3(const std::string& parameter, const std::string& text);
+
+} // namespace pmd

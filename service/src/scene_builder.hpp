@@ -1,0 +1,26 @@
+#pragma once
+// How the service turns stored bytes into cached assets: load the upload
+// without access to any file or URL, then build the photon maps with progress
+// and cancellation wired to the cache entry.
+#include "map_cache.hpp"
+#include "metrics.hpp"
+#include "scene_store.hpp"
+
+#include <photonmap/settings.hpp>
+
+#include <memory>
+#include <span>
+#include <string>
+
+namespace pmd {
+
+// pm::Scene::load_from_memory with allow_external_files = false: a uri that is
+// not a data: URI is a pm::SceneError. Throws pm::SceneError on bad input.
+std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name);
+
+// The build function for MapCache: reads the scene from `store` (unless
+// preloaded), builds its maps with the stored photon settings and counts
+// photons traced and kd-trees built in `metrics`.
+BuildFunction make_scene_builder(const SceneStore& store, Metrics& metrics, pm::ThreadSettings threads);
+
+} // namespace pmd

@@ -1,0 +1,92 @@
+#include "scene_resource.hpp"
+
+#include <photonmap/settings_io.hpp>
+
+namespace pmd {
+
+namespace {
+
+nlohmann::json decision(const pm::EffectDecision& d) { return {{"enabled", d.enabled}, {"reason", d.reason}}; }
+
+nlohmann::json vec(const glm::vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+} // namespace
+
+nlohmann::json summarize(const pm::Scene& scene) {
+    const pm::Effects& fx = scene.effects();
+    nlohmann::json lights = nlohmann::json::array();
+    for (const pm::Light& l : scene.lights())
+        lights.push_back({{"name", l.name}, {"type", pm::to_string(l.type)}, {"power", vec(l.power)}});
+    nlohmann::json cameras = nlohmann::json::array();
+    for (const pm::Camera& c : scene.cameras())
+        cameras.push_back({{"name", c.name}, {"eye", vec(c.eye)}, {"target", vec(c.eye + c.forward)},
+                           {"up", vec(c.up)}, {"yfov", c.yfov}});
+    return {
+        {"effects",
+         {{"light_reaches_scene", decision(fx.light_reaches_scene)},
+          {"caustics", decision(fx.caustics)},
+          {"diffuse", decision(fx.diffuse)},
+          {"specular", decision(fx.specular)},
+          {"refraction", decision(fx.refraction)},
+          {"glossy", decision(fx.glossy)},
+          {"emission", decision(fx.emission)},
+          {"lights",
+           {{"point", fx.point_lights}, {"spot", fx.spot_lights}, {"directional", fx.directional_lights},
+            {"area", fx.area_lights}}}}},
+        {"cameras", cameras.size()},
+        {"camera_poses", cameras},
+        {"triangles", scene.triangle_count()},
+        {"materials", scene.materials().size()},
+        {"lights", lights},
+        {"bounds", {{"min", vec(scene.bounds().lo)}, {"max", vec(scene.bounds().hi)}}},
+        {"warnings", scene.warnings()},
+    };
+}
+
+nlohmann::json scene_resource(const StoredScene& stored, const std::optional<CacheEntryInfo>& entry,
+                              const std::optional<BuildRecord>& record) {
+    const nlohmann::json& sum = stored.summary;
+    nlohmann::json r = {
+        {"id", stored.id},
+        {"status", entry ? to_string(entry->status) : "stored"},
+        {"progress", entry ? entry->progress : 0.0},
+        {"photon_settings", nlohmann::json::parse(pm::to_json(stored.photon_settings))},
+        {"effects", sum.value("effects", nlohmann::json::object())},
+        {"cameras", sum.value("cameras", 0)},
+        {"camera_poses", sum.value("camera_poses", nlohmann::json::array())},
+        {"triangles", sum.value("triangles", 0)},
+        {"lights", sum.value("lights", nlohmann::json::array())},
+        {"cached", entry && entry->cached},
+        {"upload_bytes", stored.upload_bytes},
+        {"created", stored.created},
+    };
+    if (entry && !entry->phase.empty()) r["phase"] = entry->phase;
+    if (entry && entry->status == BuildStatus::failed)
+        r["error"] = {{"code", entry->error_code}, {"message", entry->error_message}};
+
+    nlohmann::json warnings = sum.value("warnings", nlohmann::json::array());
+    const bool held = entry && entry->cached;
+    nlohmann::json bytes = {{"scene", 0}, {"maps", 0}, {"total", 0}};
+    if (record) {
+        const pm::PhotonMapStats& s = record->stats;
+        r["photons"] = {{"global_emitted", s.global_emitted},   {"global_stored", s.global_stored},
+                        {"caustic_emitted", s.caustic_emitted}, {"caustic_stored", s.caustic_stored},
+                        {"irradiance_points", s.irradiance_points}, {"kd_trees", s.kd_trees_built},
+                        {"global_map", {{"built", s.global_built}, {"reason", s.global_reason}}},
+                        {"caustic_map", {{"built", s.caustic_built}, {"reason", s.caustic_reason}}}};
+        nlohmann::json timings = nlohmann::json::object();
+        for (const auto& [name, seconds] : record->timings) timings[name] = seconds;
+        r["timings"] = timings;
+        for (const std::string& w : s.warnings) warnings.push_back(w);
+        if (held)
+            bytes = {{"scene", record->scene_bytes},
+                     {"maps", record->map_bytes},
+                     {"total", record->scene_bytes + record->map_bytes}};
+        r["last_build_bytes"] = record->scene_bytes + record->map_bytes;
+    }
+    r["bytes"] = bytes;
+    r["warnings"] = warnings;
+    return r;
+}
+
+} // namespace pmd

@@ -1,0 +1,133 @@
+#include "service_config.hpp"
+
+#include <photonmap/version.hpp>
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+
+namespace pmd {
+
+namespace {
+
+long long parse_int(const std::string& flag, const std::string& v, long long lo, long long hi) {
+    long long n = 0;
+    const auto r = std::from_chars(v.data(), v.data() + v.size(), n);
+    if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size() || n < lo || n > hi)
+        throw UsageError(flag + ": '" + v + "' is not an integer in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+    return n;
+}
+
+double parse_seconds(const std::string& flag, const std::string& v) {
+    double d = 0;
+    const auto r = std::from_chars(v.data(), v.data() + v.size(), d);
+    if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size() || !(d >= 0.0) || !std::isfinite(d))
+        throw UsageError(flag + ": '" + v + "' is not a number of seconds");
+    return d;
+}
+
+// "1048576", "512K", "64M", "2G" (binary multiples).
+std::size_t parse_bytes(const std::string& flag, const std::string& v) {
+    std::string digits = v;
+    std::size_t mult = 1;
+    if (!digits.empty()) {
+        const char s = char(std::toupper(static_cast<unsigned char>(digits.back())));
+        if (s == 'K' || s == 'M' || s == 'G' || s == 'T') {
+            mult = s == 'K' ? 1ull << 10 : s == 'M' ? 1ull << 20 : s == 'G' ? 1ull << 30 : 1ull << 40;
+            digits.pop_back();
+        }
+    }
+    const long long n = parse_int(flag, digits, 0, (1ll << 50));
+    return std::size_t(n) * mult;
+}
+
+} // namespace
+
+std::string usage_text() {
+    return R"(usage: photonmapd [options]
+  --host ADDR              address to listen on (default 127.0.0.1)
+  --port N                 port (default 8080; 0 = any free port, printed on stdout)
+  --data-dir DIR           where uploaded scenes persist (default ./photonmapd-data)
+  --web-dir DIR            static files served at / (default: clients/web of the source tree, if present)
+  --no-web                 serve no static files
+  --cache-bytes N          byte budget for built scenes in memory, e.g. 2G (default 2G)
+  --render-threads N       frames rendered at once (default 2)
+  --build-threads N        photon map builds at once (default 1)
+  --http-threads N         HTTP worker threads (default 32; an idle keep-alive connection holds one)
+  --queue-length N         frames waiting for a render worker before 429 (default 16)
+  --max-body-bytes N       largest upload, e.g. 256M (default 256M; larger: 413)
+  --max-pixels N           largest width x height (default 16777216)
+  --max-spp N              most samples per pixel (default 1024)
+  --max-photons N          most global or caustic photons per scene (default 50000000)
+  --max-wait-seconds S     longest a frame waits for a build before 503 (default 60)
+  --max-path-frames N      most frames in a camera path (default 10000)
+  --request-timeout S      socket read/write timeout and longest wait for a render (default 120)
+  --keep-alive-timeout S   idle keep-alive connections are closed after S seconds (default 5)
+  --quiet                  no request log on stderr
+  --help, --version
+)";
+}
+
+bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
+    using Setter = std::function<void(const std::string& flag, const std::string& value)>;
+    const std::map<std::string, Setter> flags = {
+        {"--host", [&](auto&, auto& v) { c.host = v; }},
+        {"--port", [&](auto& f, auto& v) { c.port = int(parse_int(f, v, 0, 65535)); }},
+        {"--data-dir", [&](auto&, auto& v) { c.data_dir = v; }},
+        {"--web-dir", [&](auto&, auto& v) { c.web_dir = v; }},
+        {"--cache-bytes", [&](auto& f, auto& v) { c.cache_bytes = parse_bytes(f, v); }},
+        {"--render-threads", [&](auto& f, auto& v) { c.render_threads = int(parse_int(f, v, 1, 256)); }},
+        {"--build-threads", [&](auto& f, auto& v) { c.build_threads = int(parse_int(f, v, 1, 64)); }},
+        {"--http-threads", [&](auto& f, auto& v) { c.http_threads = int(parse_int(f, v, 1, 4096)); }},
+        {"--queue-length", [&](auto& f, auto& v) { c.queue_length = std::size_t(parse_int(f, v, 0, 1'000'000)); }},
+        {"--max-body-bytes", [&](auto& f, auto& v) { c.limits.max_body_bytes = parse_bytes(f, v); }},
+        {"--max-pixels", [&](auto& f, auto& v) { c.limits.max_pixels = std::uint64_t(parse_int(f, v, 1, 1ll << 40)); }},
+        {"--max-spp", [&](auto& f, auto& v) { c.limits.max_spp = int(parse_int(f, v, 1, 65536)); }},
+        {"--max-photons", [&](auto& f, auto& v) { c.limits.max_photons = std::uint64_t(parse_int(f, v, 0, 200'000'000)); }},
+        {"--max-wait-seconds", [&](auto& f, auto& v) { c.limits.max_wait_seconds = parse_seconds(f, v); }},
+        {"--max-path-frames", [&](auto& f, auto& v) { c.limits.max_path_frames = int(parse_int(f, v, 1, 1'000'000)); }},
+        {"--request-timeout", [&](auto& f, auto& v) { c.request_timeout = parse_seconds(f, v); }},
+        {"--keep-alive-timeout", [&](auto& f, auto& v) { c.keep_alive_timeout = int(parse_int(f, v, 1, 3600)); }},
+    };
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--help" || a == "-h") {
+            std::fputs(usage_text().c_str(), stdout);
+            return false;
+        }
+        if (a == "--version") {
+            std::printf("photonmapd %s\n", pm::kVersion);
+            return false;
+        }
+        if (a == "--quiet") {
+            c.log_requests = false;
+            continue;
+        }
+        if (a == "--no-web") {
+            c.web_dir.clear();
+            continue;
+        }
+        std::string value;
+        bool has_value = false;
+        if (const auto eq = a.find('='); a.rfind("--", 0) == 0 && eq != std::string::npos) {
+            value = a.substr(eq + 1);
+            a = a.substr(0, eq);
+            has_value = true;
+        }
+        const auto it = flags.find(a);
+        if (it == flags.end()) throw UsageError("unknown option '" + a + "'\n" + usage_text());
+        if (!has_value) {
+            if (i + 1 >= argc) throw UsageError(a + ": needs a value");
+            value = argv[++i];
+        }
+        it->second(a, value);
+    }
+    if (c.request_timeout < 1.0) throw UsageError("--request-timeout: must be at least 1 second");
+    return true;
+}
+
+} // namespace pmd

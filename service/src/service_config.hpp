@@ -1,0 +1,40 @@
+#pragma once
+// Everything photonmapd is configured with, all from the command line, with
+// the defaults in one place.
+#include "service_limits.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace pmd {
+
+struct ServiceConfig {
+    std::string host = "127.0.0.1";
+    int port = 8080;                               // 0: any free port
+    std::filesystem::path data_dir = "photonmapd-data";
+    std::filesystem::path web_dir;                 // static files at /; empty: none
+    std::size_t cache_bytes = std::size_t(2) << 30; // LRU budget for built scenes
+    int render_threads = 2;                        // frames rendered at once (each uses the TBB pool)
+    int build_threads = 1;                         // photon map builds at once
+    int http_threads = 32;                         // connections served at once (keep-alive pins one)
+    std::size_t queue_length = 16;                 // frames waiting for a render worker before 429
+    double request_timeout = 120.0;                // seconds: socket reads/writes and a frame's render wait
+    int keep_alive_timeout = 5;                    // seconds an idle keep-alive connection is kept
+    bool log_requests = true;
+    Limits limits;
+};
+
+// Thrown for a bad command line; the message says which flag.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Parses argv. Returns false when --help/--version was handled (text printed).
+// Throws UsageError.
+bool parse_command_line(int argc, char** argv, ServiceConfig& config);
+std::string usage_text();
+
+} // namespace pmd

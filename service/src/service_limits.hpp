@@ -1,0 +1,18 @@
+#pragma once
+// Per-request limits of photonmapd. Every one is a command-line flag; a
+// request past a limit is refused with 400 (413 for the body) naming it.
+#include <cstddef>
+#include <cstdint>
+
+namespace pmd {
+
+struct Limits {
+    std::size_t max_body_bytes = std::size_t(256) << 20;   // --max-body-bytes
+    std::uint64_t max_pixels = 4096ull * 4096ull;          // --max-pixels (width x height)
+    int max_spp = 1024;                                    // --max-spp
+    std::uint64_t max_photons = 50'000'000;                // --max-photons (each of global, caustic)
+    double max_wait_seconds = 60.0;                        // --max-wait-seconds (frame waiting for a build)
+    int max_path_frames = 10'000;                          // --max-path-frames
+};
+
+} // namespace pmd
