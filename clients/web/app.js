@@ -151,6 +151,17 @@ function initialView({ camera, bounds }) {
   return { eye: add(center, [0, 0, diagonal]), target: center, yfov: DEFAULT_YFOV };
 }
 
+// A pose {eye, target, yfov} from a server camera pose (scene.camera_poses,
+// where the server lists them). Its target is just ahead of the eye, so the
+// orbit pivots about the point of the view ray nearest the origin instead,
+// when that lies ahead.
+function viewFromPose(pose) {
+  const forward = normalize(sub(pose.target, pose.eye));
+  const t = -dot(pose.eye, forward);
+  const target = t > 1e-3 ? add(pose.eye, scale(forward, t)) : pose.target;
+  return { eye: pose.eye, target, yfov: pose.yfov || DEFAULT_YFOV };
+}
+
 // ---------------------------------------------------------------------------
 // Orbit camera: spherical coordinates about the target, world Y up.
 class Orbit {
@@ -513,6 +524,12 @@ async function poll(token) {
     if (token !== state.pollToken) return;
     setBuildStatus(scene);
     setSceneInfo(scene);
+    if (!state.orbit && Array.isArray(scene.camera_poses) && scene.camera_poses[0]) {
+      // Not uploaded from this browser: start from the server's camera 0.
+      state.orbit = new Orbit(viewFromPose(scene.camera_poses[0]));
+      state.useSceneCamera = false;
+      rememberView(scene.id, state.orbit.initial);
+    }
     if (scene.status === "ready") {
       const first = !state.scene || state.scene.status !== "ready";
       state.scene = scene;
@@ -537,8 +554,8 @@ async function poll(token) {
 // Orbit with the pointer, zoom with the wheel.
 function ensureOrbit() {
   if (!state.orbit) {
-    // No pose known for this scene (picked from the list in another
-    // browser): orbit a default view of the origin.
+    // No pose known for this scene (uploaded elsewhere, and the server lists
+    // no camera_poses): orbit a default view of the origin.
     state.orbit = new Orbit({ eye: [0, 0, 4], target: [0, 0, 0], yfov: DEFAULT_YFOV });
   }
   state.useSceneCamera = false;

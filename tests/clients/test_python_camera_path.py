@@ -6,7 +6,8 @@ import math
 import pytest
 
 from photonmap_client.camera_path import (format_from_filename, format_vec3, frame_filename,
-                                          orbit_poses, parse_vec3, path_body_from_json)
+                                          orbit_pivot, orbit_poses, orbit_start, parse_vec3,
+                                          path_body_from_json)
 
 
 def test_parse_vec3_accepts_spaces_and_negatives():
@@ -123,3 +124,18 @@ def test_format_from_filename():
     assert format_from_filename("x.exr") == "exr"
     with pytest.raises(ValueError):
         format_from_filename("x.jpg")
+
+
+def test_orbit_pivot_is_the_view_ray_point_nearest_the_origin():
+    assert orbit_pivot((0, 0, 3.9), (0, 0, 2.9)) == pytest.approx((0, 0, 0))
+    assert orbit_pivot((2, 1, 4), (2, 1, 3)) == pytest.approx((2, 1, 0))
+    # Looking away from the origin: the target itself.
+    assert orbit_pivot((0, 0, 3), (0, 0, 4)) == (0.0, 0.0, 4.0)
+
+
+def test_orbit_start_from_the_scene_camera_or_the_default():
+    scene = {"camera_poses": [{"eye": [0, 0, 3.9], "target": [0, 0, 2.9], "up": [0, 1, 0], "yfov": 0.686}]}
+    eye, pivot, yfov = orbit_start(scene)
+    assert eye == (0, 0, 3.9) and pivot == pytest.approx((0, 0, 0)) and yfov == 0.686
+    assert orbit_start({"cameras": 1}) == ((0.0, 0.0, 3.9), (0.0, 0.0, 0.0), 0.8)
+    assert orbit_start(None)[0] == (0.0, 0.0, 3.9)

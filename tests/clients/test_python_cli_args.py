@@ -64,6 +64,7 @@ def test_normalize_argv_only_touches_vector_flags():
     (["path", "x", "--orbit", "3", "--frames", "5", "--out-dir", "d"], "--frames is for --keyframes"),
     (["path", "x", "--keyframes", "[]", "--eye", "0,0,1", "--out-dir", "d"], "keyframes carry their own"),
     (["path", "x", "--orbit", "3"], "--out-dir"),
+    (["path", "x", "--orbit", "3", "--eye", "0,0,1", "--out-dir", "d"], "go together"),
     ([], "required"),
 ])
 def test_usage_errors_exit_2(argv, message, capsys):
@@ -86,6 +87,14 @@ def test_path_orbit_defaults_to_the_cornell_camera():
     body = path_body_from_args(parse_args(["path", "x", "--orbit", "2", "--out-dir", "d"]))
     assert body["poses"][0]["eye"] == pytest.approx([0, 0, 3.9])
     assert body["poses"][0]["target"] == [0, 0, 0]
+
+
+def test_path_orbit_starts_from_the_scene_camera():
+    scene = {"camera_poses": [{"eye": [1, 0, 3], "target": [1, 0, 2], "up": [0, 1, 0], "yfov": 0.5}]}
+    body = path_body_from_args(parse_args(["path", "x", "--orbit", "4", "--out-dir", "d"]), scene)
+    first = body["poses"][0]
+    assert first["eye"] == pytest.approx([1, 0, 3]) and first["target"] == pytest.approx([1, 0, 0])
+    assert first["yfov"] == 0.5
 
 
 def test_path_keyframes_inline():

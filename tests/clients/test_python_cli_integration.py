@@ -70,6 +70,18 @@ def test_path_orbit_saves_pngs(server, scene_id, tmp_path):
     assert "wrote 3 frames" in r.stderr
 
 
+def test_orbit_starts_at_the_scene_camera(server, scene_id, tmp_path):
+    from photonmap_client import Client
+    scene = Client(server.url).scene(scene_id)
+    if not scene.get("camera_poses"):
+        pytest.skip("this photonmapd lists no camera_poses: the orbit starts from the default pose")
+    out = tmp_path / "o"
+    cli(server, "path", scene_id, "--orbit", "2", "--out-dir", out, *SMALL)
+    cam0 = tmp_path / "cam0.png"
+    cli(server, "render", scene_id, "--out", cam0, "--camera", "0", *SMALL)
+    assert (out / "frame_0000.png").read_bytes() == cam0.read_bytes()
+
+
 def test_path_keyframes_file(server, scene_id, tmp_path):
     kf = tmp_path / "kf.json"
     kf.write_text(json.dumps({"keyframes": [{"eye": [0, 0, 3.9], "target": [0, 0, 0]},

@@ -219,6 +219,11 @@ def test_pick_an_uploaded_scene_disables_absent_layers(browser, web_server):
     assert not browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="caustic"]').is_enabled()
     assert browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="combined"]').is_enabled()
     assert up.id in frame_url(browser)
+    # Uploaded elsewhere: the start pose is the server's camera 0 where it lists one.
+    if client.scene(up.id).get("camera_poses"):
+        assert "eye=" in frame_url(browser)
+    else:
+        assert "camera=0" in frame_url(browser)
 
 
 def test_bad_upload_shows_the_server_error(browser, tmp_path):

@@ -106,6 +106,32 @@ def orbit_poses(frames: int, eye: Sequence[float] = DEFAULT_EYE,
     return poses
 
 
+def orbit_pivot(eye: Sequence[float], target: Sequence[float]) -> Vec3:
+    """The point to orbit for a camera looking from ``eye`` towards ``target``.
+
+    A camera's target is often just one unit ahead (glTF cameras have none);
+    orbiting that would spin the camera in place. Scenes are usually modelled
+    around the origin, so the pivot is the point of the view ray nearest the
+    origin, when that lies ahead of the eye; otherwise ``target`` itself.
+    """
+    forward = _norm(_sub(target, eye))
+    t = -_dot(eye, forward)
+    if t <= 1e-3:
+        return tuple(float(c) for c in target)  # type: ignore[return-value]
+    return (eye[0] + forward[0] * t, eye[1] + forward[1] * t, eye[2] + forward[2] * t)
+
+
+def orbit_start(scene: dict | None) -> tuple[Vec3, Vec3, float]:
+    """(eye, pivot, yfov) for an orbit of ``scene``: its camera 0 when the
+    scene resource lists ``camera_poses``, else the Cornell boxes' camera."""
+    poses = (scene or {}).get("camera_poses") or []
+    if poses and isinstance(poses[0], dict) and "eye" in poses[0] and "target" in poses[0]:
+        p = poses[0]
+        eye = tuple(float(c) for c in p["eye"])
+        return eye, orbit_pivot(eye, p["target"]), float(p.get("yfov", DEFAULT_YFOV))  # type: ignore[return-value]
+    return DEFAULT_EYE, DEFAULT_TARGET, DEFAULT_YFOV
+
+
 def _check_pose(pose: object, where: str) -> dict:
     if not isinstance(pose, dict):
         raise ValueError(f"{where}: expected an object with eye and target")

@@ -16,8 +16,8 @@ import sys
 from collections.abc import Sequence
 
 from . import __version__
-from .camera_path import (DEFAULT_EYE, DEFAULT_TARGET, DEFAULT_UP, frame_filename,
-                          format_from_filename, orbit_poses, parse_vec3, path_body_from_json)
+from .camera_path import (DEFAULT_UP, frame_filename, format_from_filename, orbit_poses, orbit_start,
+                          parse_vec3, path_body_from_json)
 from .client import DEFAULT_SERVER, LAYERS, Client, Frame
 from .errors import ApiError, BuildFailed, BuildTimeout, PhotonmapError, ServerUnreachable
 from .progress import ProgressBar
@@ -199,6 +199,8 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     elif args.command == "path":
         if args.keyframes is not None and (args.eye or args.target or args.up or args.yfov is not None):
             parser.error("path: --eye/--target/--up/--yfov shape an --orbit; keyframes carry their own")
+        if (args.eye is None) != (args.target is None):
+            parser.error("path: --eye and --target go together")
         if args.orbit is not None and args.frames is not None:
             parser.error("path: --frames is for --keyframes; --orbit N sets the frame count")
     return args
@@ -209,12 +211,15 @@ def settings_from_args(args: argparse.Namespace) -> dict[str, object]:
     return {k[len("setting_"):]: v for k, v in vars(args).items() if k.startswith("setting_") and v is not None}
 
 
-def path_body_from_args(args: argparse.Namespace) -> dict:
-    """The POST /paths body for ``path`` (orbit -> explicit poses)."""
+def path_body_from_args(args: argparse.Namespace, scene: dict | None = None) -> dict:
+    """The POST /paths body for ``path`` (orbit -> explicit poses).
+
+    An orbit without --eye/--target starts from the scene's camera 0 (from
+    ``scene``, the scene resource, when it lists camera poses)."""
     if args.orbit is not None:
-        return {"poses": orbit_poses(args.orbit, args.eye or DEFAULT_EYE, args.target or DEFAULT_TARGET,
-                                     args.up or DEFAULT_UP, args.yfov if args.yfov is not None else 0.8,
-                                     args.degrees)}
+        eye0, pivot0, yfov0 = orbit_start(scene)
+        return {"poses": orbit_poses(args.orbit, args.eye or eye0, args.target or pivot0, args.up or DEFAULT_UP,
+                                     args.yfov if args.yfov is not None else yfov0, args.degrees)}
     return path_body_from_json(args.keyframes, args.frames)
 
 
@@ -272,8 +277,9 @@ def cmd_render(c: Client, args) -> int:
 
 
 def cmd_path(c: Client, args) -> int:
+    scene = c.scene(args.id) if args.orbit is not None and args.eye is None else None
     try:
-        body = path_body_from_args(args)
+        body = path_body_from_args(args, scene)
     except (ValueError, OSError) as e:
         _err(f"path: {e}")
         return EXIT_USAGE
