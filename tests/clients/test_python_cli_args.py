@@ -119,9 +119,10 @@ def test_png_size():
 def test_summarize_scene_mentions_what_matters():
     text = summarize_scene({"id": "abc", "status": "building", "progress": 0.42, "phase": "caustic photons",
                             "triangles": 10, "lights": [{"name": "l", "type": "area"}], "cameras": 1,
-                            "effects": {"caustics": {"enabled": True, "reason": "glass"}},
+                            "effects": {"caustics": {"enabled": True, "reason": "glass"},
+                                        "lights": {"area": True, "point": False}},
                             "warnings": ["texture ignored"]})
     assert "building 42% (caustic photons)" in text
-    assert "caustics yes" in text and "texture ignored" in text
+    assert "caustics yes" in text and "texture ignored" in text and "lights" not in text.split("effects")[1]
     failed = summarize_scene({"id": "x", "status": "failed", "error": {"code": "invalid_scene", "message": "m"}})
     assert "failed: invalid_scene: m" in failed

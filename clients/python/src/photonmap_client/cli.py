@@ -324,9 +324,9 @@ def summarize_scene(s: dict) -> str:
         lines.append(f"photons   global {ph.get('global_emitted', 0)} emitted / {ph.get('global_stored', 0)} stored, "
                      f"caustic {ph.get('caustic_emitted', 0)} / {ph.get('caustic_stored', 0)}")
     fx = s.get("effects") or {}
-    if fx:
-        lines.append("effects   " + ", ".join(
-            f"{name} {'yes' if (d or {}).get('enabled') else 'no'}" for name, d in fx.items()))
+    decisions = {k: v for k, v in fx.items() if isinstance(v, dict) and "enabled" in v}
+    if decisions:
+        lines.append("effects   " + ", ".join(f"{k} {'yes' if v['enabled'] else 'no'}" for k, v in decisions.items()))
     if s.get("timings"):
         lines.append("timings   " + ", ".join(f"{k} {float(v):.2f} s" for k, v in s["timings"].items()))
     b = s.get("bytes") or {}
