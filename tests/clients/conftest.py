@@ -52,6 +52,16 @@ def find_photonmapd() -> tuple[Path | None, str]:
                   "(cmake --build <dir> --target photonmapd)")
 
 
+def make_glb(gltf: Path, out: Path) -> Path:
+    """The same scene as a GLB: the glTF JSON in the JSON chunk (its buffers
+    stay data: URIs, which is valid GLB), so clients' binary path is tested."""
+    import struct
+    doc = gltf.read_bytes()
+    doc += b" " * (-len(doc) % 4)  # chunks are 4-byte aligned, JSON padded with spaces
+    out.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(doc)) + struct.pack("<I4s", len(doc), b"JSON") + doc)
+    return out
+
+
 def free_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, SMALL_FRAME, SMALL_PHOTONS
+from conftest import REPO, SMALL_FRAME, SMALL_PHOTONS, make_glb
 from photonmap_client import (BadRequest, Conflict, InvalidScene, NotFound, UnsupportedMediaType,
                               orbit_poses)
 from photonmap_client.cli import png_size
@@ -53,6 +53,16 @@ def test_upload_is_idempotent(client, scene_path, ready_scene):
     assert other.id != ready_scene["id"]
     client.delete_scene(other.id)
     assert any(s["id"] == ready_scene["id"] for s in client.scenes())
+
+
+def test_glb_upload(client, scene_path, tmp_path):
+    glb = make_glb(scene_path, tmp_path / "cornell-glass.glb")
+    up = client.upload_scene(glb, **SMALL_PHOTONS)  # Content-Type from the extension
+    s = client.wait_ready(up.id, timeout=90)
+    assert s["status"] == "ready" and s["triangles"] > 0
+    same = client.upload_scene(glb.read_bytes(), **SMALL_PHOTONS)  # bytes: sniffed as model/gltf-binary
+    assert same.id == up.id and not same.created
+    client.delete_scene(up.id)
 
 
 def test_frame_png_with_cache_and_timing(client, ready_scene):

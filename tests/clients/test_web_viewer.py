@@ -1,6 +1,7 @@
 """The web viewer (clients/web) in a real headless Chromium, driven by Selenium,
 against a real photonmapd serving the page with --web-dir clients/web.
 
+The tests are the steps of one browser session and run in file order.
 Skips (with the reason) when selenium, chromium/chromedriver or photonmapd is
 missing. Every wait is bounded. Set PHOTONMAP_WEB_TEST_URL to drive a server
 that is already running instead of starting one.
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, SMALL_PHOTONS, Photonmapd
+from conftest import REPO, SMALL_PHOTONS, Photonmapd, make_glb
 
 selenium = pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
 from selenium import webdriver  # noqa: E402
@@ -224,6 +225,17 @@ def test_pick_an_uploaded_scene_disables_absent_layers(browser, web_server):
         assert "eye=" in frame_url(browser)
     else:
         assert "camera=0" in frame_url(browser)
+
+
+def test_glb_upload_reads_the_camera_from_the_binary_container(browser, scene_path, tmp_path):
+    glb = make_glb(scene_path, tmp_path / "cornell-glass.glb")
+    browser.find_element(By.ID, "scene-file").send_keys(str(glb))
+    before = seq(browser)
+    browser.find_element(By.ID, "upload").click()
+    wait(browser, lambda d: seq(d) > before and "eye=0,0,3.9&target=0,0,0" in frame_url(d), BUILD_TIMEOUT + FRAME_TIMEOUT,
+         "the GLB scene's first frame")
+    assert browser.find_element(By.ID, "build-status").get_attribute("data-status") == "ready"
+    assert severe_console_errors(browser) == []
 
 
 def test_bad_upload_shows_the_server_error(browser, tmp_path):
