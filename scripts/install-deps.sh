@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package photonmap needs to build, test and benchmark.
 # Used by README's first command, by .ci/run and by docker/Dockerfile.
+# Recommends stay on: the toolchain probe (shared/TOOLCHAIN.md) installed with them.
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update
-$SUDO apt-get install -y --no-install-recommends \
+$SUDO apt-get install -y \
   build-essential cmake ninja-build ccache pkg-config git ca-certificates \
   libembree-dev libopenexr-dev libtinygltf-dev libglm-dev libflann-dev \
   libcpp-httplib-dev nlohmann-json3-dev libstb-dev libtbb-dev liblz4-dev \
   libgtest-dev libgmock-dev \
   python3 python3-numpy python3-matplotlib python3-requests python3-pytest \
-  chromium chromium-driver python3-selenium \
+  chromium chromium-driver python3-selenium fonts-liberation \
   curl
