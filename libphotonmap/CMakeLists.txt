@@ -30,6 +30,19 @@ add_library(photonmap SHARED
   src/scene/effects_analysis.cpp
   src/scene/gltf_accessor.cpp
   src/scene/gltf_loader.cpp
+  src/scene/glb_container.cpp
+  src/scene/gltf_accessor_data.cpp
+  src/scene/gltf_image_check.cpp
+  src/scene/gltf_parser_input.cpp
+  src/scene/gltf_uri.cpp
+  src/scene/gltf_validate_animations.cpp
+  src/scene/gltf_validate_materials.cpp
+  src/scene/gltf_validate_meshes.cpp
+  src/scene/gltf_validate_nodes.cpp
+  src/scene/gltf_validate_resources.cpp
+  src/scene/gltf_validate_root.cpp
+  src/scene/gltf_validation.cpp
+  src/scene/gltf_validation_context.cpp
   src/scene/light_sampling.cpp
   src/scene/material.cpp
   src/scene/material_mapping.cpp

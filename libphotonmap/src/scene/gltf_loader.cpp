@@ -1,6 +1,7 @@
 #include "gltf_loader.hpp"
 
 #include "gltf_accessor.hpp"
+#include "gltf_validation.hpp"
 #include "material_mapping.hpp"
 #include <photonmap/error.hpp>
 
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace pm::detail {
@@ -27,22 +29,26 @@ const std::set<std::string> kSupportedExtensions = {
 
 constexpr int kMaxNodeDepth = 256;
 
+// tinygltf reads only the in-memory resources prepare_gltf resolved; it never touches the file system.
 struct LoaderFs {
-    bool allow_files = false;
+    std::map<std::string, std::vector<unsigned char>>* resources = nullptr;
 };
 
 bool fs_file_exists(const std::string& path, void* user) {
-    return static_cast<LoaderFs*>(user)->allow_files && tinygltf::FileExists(path, nullptr);
+    return static_cast<LoaderFs*>(user)->resources->count(path) != 0;
 }
 
 std::string fs_expand(const std::string& path, void*) { return path; }
 
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    if (!static_cast<LoaderFs*>(user)->allow_files) {
-        if (err) *err += "external uri '" + path + "' refused: only self-contained input (GLB or data: URIs) is accepted\n";
+    auto& resources = *static_cast<LoaderFs*>(user)->resources;
+    const auto it = resources.find(path);
+    if (it == resources.end()) {
+        if (err) *err += "resource '" + path + "' not found\n";
         return false;
     }
-    return tinygltf::ReadWholeFile(out, err, path, nullptr);
+    *out = std::move(it->second);
+    return true;
 }
 
 bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -388,10 +394,6 @@ private:
     std::uint32_t m_default_material = 0;
 };
 
-bool is_glb(std::span<const unsigned char> bytes) {
-    return bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' && bytes[3] == 'F';
-}
-
 } // namespace
 
 std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const LoadOptions& options,
@@ -400,7 +402,11 @@ std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const
     if (bytes.empty()) throw SceneError(source + ": empty input");
     if (bytes.size() > (std::size_t(1) << 31)) throw SceneError(source + ": input larger than 2 GiB");
 
-    LoaderFs fs_state{options.allow_external_files};
+    // Validate (throws SceneError) and resolve every buffer; tinygltf gets the rewritten JSON.
+    PreparedGltf prepared = prepare_gltf(
+        bytes, {source, base_dir, options.allow_external_files, {kSupportedExtensions.begin(), kSupportedExtensions.end()}});
+
+    LoaderFs fs_state{&prepared.resources};
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skip_image, nullptr);
     loader.SetFsCallbacks(tinygltf::FsCallbacks{fs_file_exists, fs_expand, fs_read, fs_write, &fs_state});
@@ -408,13 +414,8 @@ std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;
-    const std::string base = base_dir.empty() ? std::string() : base_dir.string();
     try {
-        if (is_glb(bytes))
-            ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base);
-        else
-            ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                            unsigned(bytes.size()), base);
+        ok = loader.LoadASCIIFromString(&model, &err, &warn, prepared.json.data(), unsigned(prepared.json.size()), "");
     } catch (const std::exception& e) {
         throw SceneError(source + ": glTF parse error: " + e.what());
     }
@@ -425,6 +426,7 @@ std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const
 
     auto data = std::make_unique<SceneData>();
     data->source = source;
+    data->warnings = std::move(prepared.warnings);
     try {
         Builder(model, *data).run();
     } catch (const SceneError& e) {

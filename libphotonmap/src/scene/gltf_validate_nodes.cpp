@@ -1,0 +1,276 @@
+// Nodes (transforms, references, node-level extensions), the node hierarchy
+// (one parent per node, no loops), scenes and skins.
+#include "gltf_validation_context.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pm::detail::gltf {
+
+namespace {
+
+// A matrix is decomposable into T * R * S when its last row is (0 0 0 1) and
+// its upper 3x3 columns are orthogonal (a reflection counts as negative scale).
+bool decomposable(const std::vector<double>& m) {
+    constexpr double eps = 1e-5;
+    if (std::abs(m[3]) > eps || std::abs(m[7]) > eps || std::abs(m[11]) > eps || std::abs(m[15] - 1.0) > eps)
+        return false;
+    double col[3][3];
+    for (int c = 0; c < 3; ++c) {
+        double len = 0.0;
+        for (int r = 0; r < 3; ++r) len += m[std::size_t(4 * c + r)] * m[std::size_t(4 * c + r)];
+        len = std::sqrt(len);
+        for (int r = 0; r < 3; ++r) col[c][r] = len > 0.0 ? m[std::size_t(4 * c + r)] / len : 0.0;
+    }
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b) {
+            const double dot = col[a][0] * col[b][0] + col[a][1] * col[b][1] + col[a][2] * col[b][2];
+            if (std::abs(dot) > 1e-3) return false;
+        }
+    return true;
+}
+
+struct NodeInfo {
+    std::int64_t mesh = -1, skin = -1;
+    bool has_matrix = false;
+    std::vector<std::int64_t> children;
+};
+
+void check_node_extensions(Context& ctx, const ObjectReader& n) {
+    const Json* ext = n.find("extensions");
+    if (!ext || !ext->is_object()) return;
+    const std::string ep = n.at("extensions");
+    if (const auto l = ext->find("KHR_lights_punctual"); l != ext->end() && l->is_object() && ctx.uses(l.key())) {
+        ObjectReader r(ctx, *l, child_path(ep, "KHR_lights_punctual"));
+        r.known_members({"light"});
+        const auto root_ext = ctx.root->find("extensions");
+        const bool defined =
+            root_ext != ctx.root->end() && root_ext->is_object() && root_ext->contains("KHR_lights_punctual");
+        if (!r.has("light")) r.require("light");
+        if (!defined) ctx.report.error(r.path(), "requires extensions.KHR_lights_punctual to be defined");
+        else r.index("light", "KHR_lights_punctual.lights", false);
+    }
+    if (const auto v = ext->find("KHR_node_visibility"); v != ext->end() && v->is_object() && ctx.uses(v.key())) {
+        ObjectReader r(ctx, *v, child_path(ep, "KHR_node_visibility"));
+        r.known_members({"visible"});
+        r.boolean("visible");
+    }
+    if (const auto g = ext->find("EXT_mesh_gpu_instancing"); g != ext->end() && g->is_object() && ctx.uses(g.key())) {
+        ObjectReader r(ctx, *g, child_path(ep, "EXT_mesh_gpu_instancing"));
+        r.known_members({"attributes"});
+        if (const Json* attrs = r.object("attributes", true)) {
+            ObjectReader a(ctx, *attrs, r.at("attributes"));
+            for (auto it = attrs->begin(); it != attrs->end(); ++it) a.index(it.key(), "accessors", false);
+        }
+    }
+}
+
+NodeInfo check_node(Context& ctx, const Json& obj, const std::string& path) {
+    ObjectReader n(ctx, obj, path);
+    n.known_members({"camera", "children", "skin", "matrix", "mesh", "rotation", "scale", "translation", "weights",
+                     "name"});
+    n.extensions(Kind::node);
+    n.string("name", false);
+    NodeInfo info;
+    n.index("camera", "cameras", false);
+    info.mesh = n.index("mesh", "meshes", false).value_or(-1);
+    info.skin = n.index("skin", "skins", false).value_or(-1);
+    if (const auto children = n.indices("children", "nodes", false)) info.children = *children;
+
+    const auto matrix = n.numbers("matrix", false, {16});
+    const auto rotation = n.numbers("rotation", false, {4}, {-1.0, 1.0, false, false});
+    n.numbers("scale", false, {3});
+    n.numbers("translation", false, {3});
+    info.has_matrix = n.has("matrix");
+    if (info.has_matrix && (n.has("rotation") || n.has("scale") || n.has("translation")))
+        ctx.report.error(n.at("matrix"), "a node can have either a matrix or translation/rotation/scale, not both");
+    else if (matrix && !decomposable(*matrix))
+        ctx.report.error(n.at("matrix"), "matrix must be decomposable into translation, rotation and scale");
+    if (rotation) {
+        const auto& q = *rotation;
+        const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+        if (std::abs(len - 1.0) > 1e-5)
+            ctx.report.error(n.at("rotation"), "rotation quaternion must be unit length (length " +
+                                                   format_number(len) + ")");
+    }
+    const auto weights = n.numbers("weights", false, {});
+    if (n.has("skin") && !n.has("mesh")) ctx.report.error(n.at("skin"), "skin requires 'mesh' to be defined");
+    if (n.has("weights") && !n.has("mesh")) ctx.report.error(n.at("weights"), "weights requires 'mesh' to be defined");
+    if (info.mesh >= 0) {
+        const std::int64_t targets = ctx.mesh_targets[std::size_t(info.mesh)];
+        if (weights && targets >= 0 && std::int64_t(weights->size()) != targets)
+            ctx.report.error(n.at("weights"), "weights has " + std::to_string(weights->size()) +
+                                                  " elements, but mesh " + std::to_string(info.mesh) + " has " +
+                                                  std::to_string(targets) + " morph targets");
+        const bool skinned = ctx.mesh_skinned[std::size_t(info.mesh)] != 0;
+        if (n.has("skin") && !skinned)
+            ctx.report.error(path, "node has a skin, but mesh " + std::to_string(info.mesh) + " has no joints data");
+        if (!n.has("skin") && skinned) ctx.report.warning(path, "node uses a skinned mesh but has no skin");
+    }
+    check_node_extensions(ctx, n);
+    return info;
+}
+
+// The topmost ancestor of a node, or -1 when its parents form a loop.
+std::int64_t root_of(const std::vector<std::int64_t>& parent, std::int64_t n) {
+    for (std::size_t steps = 0; steps <= parent.size(); ++steps) {
+        if (parent[std::size_t(n)] < 0) return n;
+        n = parent[std::size_t(n)];
+    }
+    return -1;
+}
+
+bool is_ancestor_or_self(const std::vector<std::int64_t>& parent, std::int64_t ancestor, std::int64_t n) {
+    for (std::size_t steps = 0; steps <= parent.size() && n >= 0; ++steps) {
+        if (n == ancestor) return true;
+        n = parent[std::size_t(n)];
+    }
+    return false;
+}
+
+} // namespace
+
+void check_nodes_and_scenes(Context& ctx) {
+    const std::size_t count = ctx.size("nodes");
+    std::vector<NodeInfo> nodes(count);
+    for (std::size_t i = 0; i < count; ++i)
+        if (const Json* o = ctx.item("nodes", i)) nodes[i] = check_node(ctx, *o, child_path("nodes", i));
+
+    // One parent per node.
+    std::vector<std::int64_t>& parent = ctx.node_parent;
+    parent.assign(count, -1);
+    for (std::size_t p = 0; p < count; ++p)
+        for (std::size_t k = 0; k < nodes[p].children.size(); ++k) {
+            const std::int64_t c = nodes[p].children[k];
+            if (parent[std::size_t(c)] >= 0) {
+                const Json& arr = (*ctx.item("nodes", p))["children"];
+                std::size_t at = 0;
+                while (at < arr.size() && !(is_integer(arr[at]) && as_integer(arr[at]) == c)) ++at;
+                ctx.report.error(child_path(child_path(child_path("nodes", p), "children"), at),
+                                 "node " + std::to_string(c) + " already has parent node " +
+                                     std::to_string(parent[std::size_t(c)]));
+                continue;
+            }
+            parent[std::size_t(c)] = std::int64_t(p);
+        }
+
+    // Loops: walk up from every node; a walk that meets itself is a loop.
+    std::vector<int> state(count, 0); // 0 new, 1 on the current walk, 2 done
+    std::vector<char> in_loop(count, 0);
+    for (std::size_t start = 0; start < count; ++start) {
+        std::vector<std::int64_t> walk;
+        std::int64_t n = std::int64_t(start);
+        while (n >= 0 && state[std::size_t(n)] == 0) {
+            state[std::size_t(n)] = 1;
+            walk.push_back(n);
+            n = parent[std::size_t(n)];
+        }
+        if (n >= 0 && state[std::size_t(n)] == 1) {
+            for (auto it = std::find(walk.begin(), walk.end(), n); it != walk.end(); ++it) in_loop[std::size_t(*it)] = 1;
+        }
+        for (std::int64_t w : walk) state[std::size_t(w)] = 2;
+    }
+    for (std::size_t i = 0; i < count; ++i)
+        if (in_loop[i]) ctx.report.error(child_path("nodes", i), "node is part of a loop in the node hierarchy");
+
+    // Scenes: unique root nodes; skinned nodes need their joints in the scene.
+    for (std::size_t s = 0; s < ctx.size("scenes"); ++s) {
+        const Json* obj = ctx.item("scenes", s);
+        if (!obj) continue;
+        const std::string sp = child_path("scenes", s);
+        ObjectReader r(ctx, *obj, sp);
+        r.known_members({"nodes", "name"});
+        r.extensions(Kind::scene);
+        r.string("name", false);
+        const auto roots = r.indices("nodes", "nodes", false);
+        if (!roots) continue;
+        const Json& arr = *r.find("nodes");
+        std::vector<char> in_scene(count, 0);
+        std::vector<std::int64_t> stack;
+        for (std::int64_t root : *roots) {
+            if (parent[std::size_t(root)] >= 0 || in_loop[std::size_t(root)]) {
+                std::size_t at = 0;
+                while (at < arr.size() && !(is_integer(arr[at]) && as_integer(arr[at]) == root)) ++at;
+                ctx.report.error(child_path(r.at("nodes"), at), "node " + std::to_string(root) + " is not a root node");
+            }
+            stack.push_back(root);
+        }
+        while (!stack.empty()) {
+            const std::int64_t n = stack.back();
+            stack.pop_back();
+            if (in_scene[std::size_t(n)]) continue;
+            in_scene[std::size_t(n)] = 1;
+            for (std::int64_t c : nodes[std::size_t(n)].children) stack.push_back(c);
+        }
+        for (std::size_t n = 0; n < count; ++n) {
+            if (!in_scene[n] || nodes[n].skin < 0 || nodes[n].mesh < 0) continue;
+            const Json* skin = ctx.item("skins", std::size_t(nodes[n].skin));
+            if (!skin) continue;
+            const auto joints = skin->find("joints");
+            if (joints == skin->end() || !joints->is_array()) continue;
+            for (const Json& j : *joints)
+                if (is_integer(j) && as_integer(j) >= 0 && std::size_t(as_integer(j)) < count &&
+                    !in_scene[std::size_t(as_integer(j))]) {
+                    ctx.report.error(child_path("nodes", n), "node with a skinned mesh is used in scene " +
+                                                                 std::to_string(s) + ", which does not contain joint " +
+                                                                 std::to_string(as_integer(j)) + " of its skin");
+                    break;
+                }
+        }
+    }
+}
+
+void check_skins(Context& ctx) {
+    const std::vector<std::int64_t>& parent = ctx.node_parent;
+    for (std::size_t s = 0; s < ctx.size("skins"); ++s) {
+        const Json* obj = ctx.item("skins", s);
+        if (!obj) continue;
+        const std::string sp = child_path("skins", s);
+        ObjectReader r(ctx, *obj, sp);
+        r.known_members({"inverseBindMatrices", "skeleton", "joints", "name"});
+        r.extensions(Kind::skin);
+        r.string("name", false);
+        const auto skeleton = r.index("skeleton", "nodes", false);
+        const auto joints = r.indices("joints", "nodes", true);
+        if (const auto ibm = r.index("inverseBindMatrices", "accessors", false)) {
+            const AccessorInfo& a = ctx.accessors[std::size_t(*ibm)];
+            const std::string ip = r.at("inverseBindMatrices");
+            if (a.defined) {
+                if (a.type != "MAT4" || a.component_type != kFloat || a.normalized)
+                    ctx.report.error(ip, "invalid inverse bind matrices accessor format " + a.format() +
+                                             "; must be {MAT4, FLOAT}");
+                const Json* jarr = r.find("joints");
+                if (jarr && jarr->is_array() && a.count < std::int64_t(jarr->size()))
+                    ctx.report.error(ip, "inverse bind matrices accessor has " + std::to_string(a.count) +
+                                             " elements, fewer than the " + std::to_string(jarr->size()) + " joints");
+                if (a.buffer_view >= 0) {
+                    ctx.use_view(a.buffer_view, ViewUsage::other, ip);
+                    if (ctx.views[std::size_t(a.buffer_view)].byte_stride != 0)
+                        ctx.report.error(ip, "bufferView of inverse bind matrices must not define byteStride");
+                }
+                ctx.data_checks.push_back({DataRule::inverse_bind_matrix, *ibm, ip, 0, 4, false});
+            }
+        }
+        if (!joints) continue;
+        const Json& jarr = *r.find("joints");
+        bool common = joints->size() == jarr.size() && !joints->empty();
+        std::int64_t root = -2;
+        for (std::int64_t j : *joints) {
+            const std::int64_t top = root_of(parent, j);
+            if (top < 0 || (root != -2 && top != root)) common = false;
+            root = top;
+        }
+        if (!common) {
+            ctx.report.error(r.at("joints"), "joints do not have a common root");
+        } else if (skeleton) {
+            for (std::int64_t j : *joints)
+                if (!is_ancestor_or_self(parent, *skeleton, j)) {
+                    ctx.report.error(r.at("skeleton"), "skeleton node " + std::to_string(*skeleton) +
+                                                           " is not a common root of the joints");
+                    break;
+                }
+        }
+    }
+}
+
+} // namespace pm::detail::gltf
