@@ -5,3 +5,7 @@ add_subdirectory(library)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/clients/CMakeLists.txt)
   add_subdirectory(clients)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/service/CMakeLists.txt)
+  add_subdirectory(service)
+endif()

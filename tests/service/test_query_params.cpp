@@ -1,0 +1,106 @@
+// Query parsing is a pure function: settings from the parameter list, or a
+// QueryError naming the bad parameter, and nothing else thrown.
+#include "query_params.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace {
+
+using pmd::QueryError;
+using pmd::QueryParams;
+
+std::string bad_parameter(const QueryParams& q, bool frame = true) {
+    try {
+        if (frame) pmd::parse_frame_query(q, {});
+        else pmd::parse_photon_query(q, {});
+    } catch (const QueryError& e) {
+        return e.parameter();
+    }
+    return "<accepted>";
+}
+
+TEST(QueryParams, DefaultsAreTheLibraryDefaults) {
+    const pmd::FrameQuery q = pmd::parse_frame_query({}, {});
+    const pm::RenderSettings defaults;
+    EXPECT_EQ(q.render.width, defaults.width);
+    EXPECT_EQ(q.render.spp, defaults.spp);
+    EXPECT_EQ(q.render.gather_rays, defaults.gather_rays);
+    EXPECT_EQ(q.layer, pm::Layer::combined);
+    EXPECT_EQ(q.format, pmd::ImageFormat::png);
+    ASSERT_TRUE(std::holds_alternative<pmd::SceneCamera>(q.camera));
+    EXPECT_EQ(std::get<pmd::SceneCamera>(q.camera).index, 0u);
+    const pm::PhotonSettings p = pmd::parse_photon_query({}, {});
+    EXPECT_EQ(p.global_photons, pm::PhotonSettings{}.global_photons);
+}
+
+TEST(QueryParams, ParsesCameraRenderAndOutput) {
+    const pmd::FrameQuery q = pmd::parse_frame_query(
+        {{"eye", "1,2,3"}, {"target", "0,0,0"}, {"yfov", "0.5"}, {"width", "64"}, {"height", "32"}, {"spp", "9"},
+         {"layer", "caustic"}, {"format", "exr"}, {"wait", "1000"}},
+        {});
+    const auto& cam = std::get<pmd::LookAtCamera>(q.camera);
+    EXPECT_FLOAT_EQ(cam.eye.y, 2.0f);
+    EXPECT_FLOAT_EQ(cam.up.y, 1.0f);
+    EXPECT_FLOAT_EQ(cam.yfov, 0.5f);
+    EXPECT_EQ(q.render.width, 64);
+    EXPECT_EQ(q.render.height, 32);
+    EXPECT_EQ(q.layer, pm::Layer::caustic);
+    EXPECT_EQ(q.format, pmd::ImageFormat::exr);
+    EXPECT_DOUBLE_EQ(q.wait_seconds, pmd::Limits{}.max_wait_seconds); // capped
+}
+
+TEST(QueryParams, QualityPresetIsABaselineThatExplicitFieldsOverride) {
+    const pmd::FrameQuery q = pmd::parse_frame_query({{"spp", "2"}, {"quality", "final"}}, {});
+    EXPECT_EQ(q.render.spp, 2);
+    const pm::PhotonSettings p = pmd::parse_photon_query({{"quality", "preview"}}, {});
+    EXPECT_LT(p.global_photons, pm::PhotonSettings{}.global_photons);
+    EXPECT_EQ(bad_parameter({{"quality", "ultra"}}, false), "quality");
+}
+
+TEST(QueryParams, NamesTheBadParameter) {
+    EXPECT_EQ(bad_parameter({{"width", "abc"}}), "width");
+    EXPECT_EQ(bad_parameter({{"width", "0"}}), "width");
+    EXPECT_EQ(bad_parameter({{"spp", "2000"}}), "spp");            // over Limits::max_spp
+    EXPECT_EQ(bad_parameter({{"width", "16384"}, {"height", "16384"}}), "width"); // over max_pixels
+    EXPECT_EQ(bad_parameter({{"caustic_radius", "2"}}), "caustic_radius");
+    EXPECT_EQ(bad_parameter({{"eye", "1,2"}}), "eye");
+    EXPECT_EQ(bad_parameter({{"eye", "1,2,3"}}), "target");
+    EXPECT_EQ(bad_parameter({{"camera", "1"}, {"eye", "1,2,3"}, {"target", "0,0,0"}}), "camera");
+    EXPECT_EQ(bad_parameter({{"layer", "x"}}), "layer");
+    EXPECT_EQ(bad_parameter({{"seed", "1"}, {"seed", "2"}}), "seed");
+    EXPECT_EQ(bad_parameter({{"bogus", "1"}}), "bogus");
+    EXPECT_EQ(bad_parameter({{"global_photons", "1000000000"}}, false), "global_photons");
+    EXPECT_EQ(bad_parameter({{"caustics", "maybe"}}, false), "caustics");
+    EXPECT_EQ(bad_parameter({{"width", "64"}}, false), "width"); // not a photon setting
+}
+
+TEST(QueryParams, RandomInputOnlyEverThrowsQueryError) {
+    const std::vector<std::string> keys = {"width", "height", "spp", "eye", "target", "up", "yfov", "camera", "layer",
+                                           "format", "wait", "seed", "caustic_radius", "quality", "global_photons",
+                                           "caustics", "x"};
+    const std::string alphabet = "0123456789,.-+eEnaifx ";
+    std::mt19937 rng(7);
+    for (int i = 0; i < 20000; ++i) {
+        QueryParams q;
+        const int n = int(rng() % 4);
+        for (int k = 0; k < n; ++k) {
+            std::string v;
+            const int len = int(rng() % 12);
+            for (int c = 0; c < len; ++c) v += alphabet[rng() % alphabet.size()];
+            q.emplace_back(keys[rng() % keys.size()], v);
+        }
+        for (bool frame : {true, false}) {
+            try {
+                if (frame) pmd::parse_frame_query(q, {});
+                else pmd::parse_photon_query(q, {});
+            } catch (const QueryError&) {
+            } catch (const std::exception& e) {
+                FAIL() << "unexpected exception: " << e.what();
+            }
+        }
+    }
+}
+
+} // namespace
