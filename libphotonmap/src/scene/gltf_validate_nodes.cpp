@@ -111,6 +111,54 @@ NodeInfo check_node(Context& ctx, const Json& obj, const std::string& path) {
     return info;
 }
 
+// Tarjan's strongly connected components, iteratively (hierarchies can be deep).
+std::vector<char> nodes_on_cycles(const std::vector<NodeInfo>& nodes) {
+    const std::size_t n = nodes.size();
+    std::vector<std::int64_t> index(n, -1), low(n, 0);
+    std::vector<char> on_stack(n, 0), out(n, 0);
+    std::vector<std::size_t> stack;
+    struct Frame {
+        std::size_t v, next_child;
+    };
+    std::vector<Frame> calls;
+    std::int64_t counter = 0;
+    auto open = [&](std::size_t v) {
+        index[v] = low[v] = counter++;
+        stack.push_back(v);
+        on_stack[v] = 1;
+        calls.push_back({v, 0});
+    };
+    for (std::size_t start = 0; start < n; ++start) {
+        if (index[start] >= 0) continue;
+        open(start);
+        while (!calls.empty()) {
+            const std::size_t v = calls.back().v;
+            const std::vector<std::int64_t>& children = nodes[v].children;
+            if (calls.back().next_child < children.size()) {
+                const auto w = std::size_t(children[calls.back().next_child++]);
+                if (w == v) out[v] = 1;
+                if (index[w] < 0) open(w);
+                else if (on_stack[w]) low[v] = std::min(low[v], index[w]);
+                continue;
+            }
+            calls.pop_back();
+            if (!calls.empty()) low[calls.back().v] = std::min(low[calls.back().v], low[v]);
+            if (low[v] != index[v]) continue;
+            std::vector<std::size_t> component;
+            std::size_t w;
+            do {
+                w = stack.back();
+                stack.pop_back();
+                on_stack[w] = 0;
+                component.push_back(w);
+            } while (w != v);
+            if (component.size() > 1)
+                for (std::size_t c : component) out[c] = 1;
+        }
+    }
+    return out;
+}
+
 // The topmost ancestor of a node, or -1 when its parents form a loop.
 std::int64_t root_of(const std::vector<std::int64_t>& parent, std::int64_t n) {
     for (std::size_t steps = 0; steps <= parent.size(); ++steps) {
@@ -154,22 +202,9 @@ void check_nodes_and_scenes(Context& ctx) {
             parent[std::size_t(c)] = std::int64_t(p);
         }
 
-    // Loops: walk up from every node; a walk that meets itself is a loop.
-    std::vector<int> state(count, 0); // 0 new, 1 on the current walk, 2 done
-    std::vector<char> in_loop(count, 0);
-    for (std::size_t start = 0; start < count; ++start) {
-        std::vector<std::int64_t> walk;
-        std::int64_t n = std::int64_t(start);
-        while (n >= 0 && state[std::size_t(n)] == 0) {
-            state[std::size_t(n)] = 1;
-            walk.push_back(n);
-            n = parent[std::size_t(n)];
-        }
-        if (n >= 0 && state[std::size_t(n)] == 1) {
-            for (auto it = std::find(walk.begin(), walk.end(), n); it != walk.end(); ++it) in_loop[std::size_t(*it)] = 1;
-        }
-        for (std::int64_t w : walk) state[std::size_t(w)] = 2;
-    }
+    // Loops: nodes on a cycle of the children graph (any parent, not only the
+    // first) are those in a strongly connected component with an edge inside.
+    const std::vector<char> in_loop = nodes_on_cycles(nodes);
     for (std::size_t i = 0; i < count; ++i)
         if (in_loop[i]) ctx.report.error(child_path("nodes", i), "node is part of a loop in the node hierarchy");
 
