@@ -1,0 +1,128 @@
+#pragma once
+// Shared checks of the stress suite: every case asserts the same invariants
+// (finite, non-negative, bounded in time) before its own analytic expectation.
+#include "../support/gltf_builder.hpp"
+
+#include "photons/photon_maps_data.hpp"
+#include <photonmap/photonmap.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace pm::stress {
+
+// Wall-clock stopwatch for the "no hang" bound of each case. CTest's TIMEOUT
+// kills a real hang; these bounds catch a case that became pathologically slow.
+class Stopwatch {
+public:
+    double seconds() const { return std::chrono::duration<double>(Clock::now() - m_t0).count(); }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point m_t0 = Clock::now();
+};
+
+// Every value of the image finite and >= 0; names the first bad pixel.
+inline ::testing::AssertionResult image_ok(const Image& img, const std::string& what) {
+    if (img.rgb.size() != std::size_t(img.width) * std::size_t(img.height) * 3)
+        return ::testing::AssertionFailure() << what << ": buffer size does not match " << img.width << "x"
+                                             << img.height;
+    for (std::size_t i = 0; i < img.rgb.size(); ++i) {
+        const float v = img.rgb[i];
+        if (!std::isfinite(v) || v < 0.0f) {
+            const std::size_t px = i / 3;
+            return ::testing::AssertionFailure() << what << ": pixel (" << px % std::size_t(img.width) << ", "
+                                                 << px / std::size_t(img.width) << ") channel " << i % 3 << " = "
+                                                 << v;
+        }
+    }
+    return ::testing::AssertionSuccess();
+}
+
+// Every present layer of the frame finite and >= 0, and no sample dropped as
+// non-finite (the renderer's last line of defence would otherwise hide a NaN).
+inline ::testing::AssertionResult frame_ok(const Frame& f) {
+    for (Layer l : kAllLayers) {
+        if (!f.has(l)) continue;
+        if (auto r = image_ok(f.layer(l), to_string(l)); !r) return r;
+    }
+    for (const std::string& w : f.warnings)
+        if (w.find("non-finite") != std::string::npos) return ::testing::AssertionFailure() << "frame warning: " << w;
+    return ::testing::AssertionSuccess();
+}
+
+// Every stored photon has finite, non-negative power, a unit direction and normal.
+inline ::testing::AssertionResult photons_ok(const PhotonMaps& maps) {
+    const auto& d = maps.data();
+    for (const auto* v : {&d.global, &d.caustic})
+        for (const auto& p : *v) {
+            for (int c = 0; c < 3; ++c)
+                if (!std::isfinite(p.power[c]) || p.power[c] < 0.0f || !std::isfinite(p.position[c]))
+                    return ::testing::AssertionFailure() << "photon with power (" << p.power.x << ", " << p.power.y
+                                                         << ", " << p.power.z << ")";
+            if (std::abs(glm::length(p.direction) - 1.0f) > 1e-3f || std::abs(glm::length(p.normal) - 1.0f) > 1e-3f)
+                return ::testing::AssertionFailure() << "photon with a non-unit direction or normal";
+        }
+    for (const auto& ip : d.irradiance)
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(ip.irradiance[c]) || ip.irradiance[c] < 0.0f)
+                return ::testing::AssertionFailure() << "precomputed irradiance " << ip.irradiance[c];
+    return ::testing::AssertionSuccess();
+}
+
+// Sum of the stored global photons' power (W), per channel.
+inline glm::dvec3 stored_power(const std::vector<detail::Photon>& photons) {
+    glm::dvec3 s(0.0);
+    for (const auto& p : photons) s += glm::dvec3(p.power);
+    return s;
+}
+
+// Largest channel of any stored photon's power.
+inline float max_photon_power(const std::vector<detail::Photon>& photons) {
+    float m = 0.0f;
+    for (const auto& p : photons) m = std::max({m, p.power.x, p.power.y, p.power.z});
+    return m;
+}
+
+// Channel-averaged mean of an image over a rectangle.
+inline double mean(const Image& img, const PixelRect& r) {
+    const glm::dvec3 m = mean_rgb(img, r);
+    return (m.x + m.y + m.z) / 3.0;
+}
+inline double mean(const Image& img) { return mean(img, PixelRect{0, 0, img.width, img.height}); }
+
+inline double max_value(const Image& img) {
+    double m = 0.0;
+    for (float v : img.rgb) m = std::max(m, double(v));
+    return m;
+}
+
+// The centre (1 - 2 margin) fraction of the frame.
+inline PixelRect centre(const Image& img, double margin) {
+    return {int(img.width * margin), int(img.height * margin), int(img.width * (1.0 - margin)),
+            int(img.height * (1.0 - margin))};
+}
+
+inline float pixel(const Image& img, int x, int y, int c = 0) {
+    return img.rgb[(std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 3 + std::size_t(c)];
+}
+
+// Small, fast render settings: the stress cases keep images tiny.
+inline RenderSettings small_render(int size, int spp, int gather_rays) {
+    RenderSettings rs;
+    rs.width = rs.height = size;
+    rs.spp = spp;
+    rs.gather_rays = gather_rays;
+    return rs;
+}
+
+// A camera as a glTF node rotation looking from eye to target.
+inline std::array<float, 4> toward(glm::vec3 eye, glm::vec3 target) {
+    return test::look_rotation(glm::normalize(target - eye));
+}
+
+} // namespace pm::stress
