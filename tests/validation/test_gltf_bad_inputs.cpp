@@ -261,4 +261,34 @@ TEST(GltfBadInputs, TypeErrorsNameTheMember) {
                    {"nodes[0].matrix", "not both"});
 }
 
+// Many instances of one mesh would be copied into a huge scene: refused from the counts.
+TEST(GltfBadInputs, InstancingBeyondTheLimit) {
+    std::vector<std::uint16_t> idx;
+    for (int t = 0; t < 1000; ++t) idx.insert(idx.end(), {0, 1, 2});
+    const json doc = triangle(
+        [](json& d) {
+            for (int n = 0; n < 40000; ++n) {
+                d["nodes"].push_back({{"mesh", 0}});
+                d["scenes"][0]["nodes"].push_back(n + 1);
+            }
+        },
+        {0, 0, 0, 1, 0, 0, 0, 1, 0}, idx);
+    expect_refused(doc, {"scenes[0]", "instances", "triangles"});
+}
+
+// A file with very many errors costs bounded memory and gives a bounded message.
+TEST(GltfBadInputs, ManyErrorsGiveOneShortMessage) {
+    json doc = {{"asset", {{"version", "2.0"}}}, {"accessors", json::array()}};
+    for (int i = 0; i < 50000; ++i) doc["accessors"].push_back(json::object());
+    try {
+        load_text(doc.dump());
+        ADD_FAILURE() << "loaded";
+    } catch (const pm::SceneError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("accessors[0].componentType"), std::string::npos) << what;
+        EXPECT_NE(what.find("149999 more errors"), std::string::npos) << what;
+        EXPECT_LT(what.size(), 2000u);
+    }
+}
+
 } // namespace

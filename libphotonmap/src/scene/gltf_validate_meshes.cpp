@@ -175,9 +175,13 @@ void check_material_link(Context& ctx, const ObjectReader& p, std::int64_t mater
     const std::string mp = p.at("material");
     const auto tc = sets.find("TEXCOORD");
     const std::size_t texcoords = tc == sets.end() ? 0 : tc->second.size();
-    std::vector<std::pair<std::string, std::int64_t>> bindings;
-    texture_bindings(*mat, child_path("materials", std::size_t(material)), ctx.uses("KHR_texture_transform"), bindings);
-    for (const auto& [where, set] : bindings)
+    auto& cached = ctx.material_bindings[std::size_t(material)];
+    if (!cached) {
+        cached.emplace();
+        texture_bindings(*mat, child_path("materials", std::size_t(material)), ctx.uses("KHR_texture_transform"),
+                         *cached);
+    }
+    for (const auto& [where, set] : *cached)
         if (set >= 0 && std::size_t(set) >= texcoords)
             ctx.report.error(mp, "material texture binding " + where + " needs attribute TEXCOORD_" +
                                      std::to_string(set) + " that the primitive does not have");
@@ -231,15 +235,13 @@ void check_variants(Context& ctx, const ObjectReader& p) {
             ctx.report.error(mp, "requires extensions.KHR_materials_variants to be defined");
             continue;
         }
-        if (const auto variants = m.indices("variants", "KHR_materials_variants.variants", true)) {
-            const Json& arr = *m.find("variants");
-            for (std::int64_t var : *variants)
-                if (!seen.insert(var).second) {
-                    std::size_t at = 0;
-                    while (at < arr.size() && !(is_integer(arr[at]) && as_integer(arr[at]) == var)) ++at;
-                    ctx.report.error(child_path(m.at("variants"), at),
-                                     "variant " + std::to_string(var) + " is mapped more than once in this primitive");
-                }
+        std::vector<std::size_t> at;
+        if (const auto variants = m.indices("variants", "KHR_materials_variants.variants", true, &at)) {
+            for (std::size_t k = 0; k < variants->size(); ++k)
+                if (!seen.insert((*variants)[k]).second)
+                    ctx.report.error(child_path(m.at("variants"), at[k]),
+                                     "variant " + std::to_string((*variants)[k]) +
+                                         " is mapped more than once in this primitive");
         }
         m.index("material", "materials", true);
     }
@@ -415,6 +417,7 @@ void check_meshes(Context& ctx) {
     const std::size_t n = ctx.size("meshes");
     ctx.mesh_targets.assign(n, -1);
     ctx.mesh_skinned.assign(n, 0);
+    ctx.material_bindings.assign(ctx.size("materials"), std::nullopt);
     for (std::size_t i = 0; i < n; ++i)
         if (const Json* o = ctx.item("meshes", i)) check_mesh(ctx, i, *o, child_path("meshes", i));
 

@@ -4,10 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace pm::detail::gltf {
 
 namespace {
+
+// The builder copies every instance of a mesh; past this many triangles (or
+// vertices) in the rendered scene the input is refused instead.
+constexpr std::int64_t kMaxSceneTriangles = std::int64_t(1) << 25;
 
 // A matrix is decomposable into T * R * S when its last row is (0 0 0 1) and
 // its upper 3x3 columns are orthogonal (a reflection counts as negative scale).
@@ -65,7 +70,7 @@ void check_node_extensions(Context& ctx, const ObjectReader& n) {
     }
 }
 
-NodeInfo check_node(Context& ctx, const Json& obj, const std::string& path) {
+NodeInfo check_node(Context& ctx, const Json& obj, const std::string& path, std::vector<std::size_t>* child_at) {
     ObjectReader n(ctx, obj, path);
     n.known_members({"camera", "children", "skin", "matrix", "mesh", "rotation", "scale", "translation", "weights",
                      "name"});
@@ -75,7 +80,7 @@ NodeInfo check_node(Context& ctx, const Json& obj, const std::string& path) {
     n.index("camera", "cameras", false);
     info.mesh = n.index("mesh", "meshes", false).value_or(-1);
     info.skin = n.index("skin", "skins", false).value_or(-1);
-    if (const auto children = n.indices("children", "nodes", false)) info.children = *children;
+    if (const auto children = n.indices("children", "nodes", false, child_at)) info.children = *children;
 
     const auto matrix = n.numbers("matrix", false, {16});
     const auto rotation = n.numbers("rotation", false, {4}, {-1.0, 1.0, false, false});
@@ -159,21 +164,66 @@ std::vector<char> nodes_on_cycles(const std::vector<NodeInfo>& nodes) {
     return out;
 }
 
-// The topmost ancestor of a node, or -1 when its parents form a loop.
-std::int64_t root_of(const std::vector<std::int64_t>& parent, std::int64_t n) {
-    for (std::size_t steps = 0; steps <= parent.size(); ++steps) {
-        if (parent[std::size_t(n)] < 0) return n;
-        n = parent[std::size_t(n)];
+// The forest of first-parent edges, for O(1) ancestor tests: nodes in or
+// below a loop belong to no tree.
+struct Forest {
+    std::vector<std::int64_t> root;         // topmost ancestor, -1 when none
+    std::vector<std::int64_t> enter, leave; // DFS interval
+    bool ancestor_or_self(std::int64_t a, std::int64_t n) const {
+        return root[std::size_t(a)] >= 0 && root[std::size_t(a)] == root[std::size_t(n)] &&
+               enter[std::size_t(a)] <= enter[std::size_t(n)] && leave[std::size_t(n)] <= leave[std::size_t(a)];
     }
-    return -1;
+};
+
+Forest make_forest(const std::vector<NodeInfo>& nodes, const std::vector<std::int64_t>& parent) {
+    const std::size_t n = nodes.size();
+    Forest f{std::vector<std::int64_t>(n, -1), std::vector<std::int64_t>(n, 0), std::vector<std::int64_t>(n, 0)};
+    std::int64_t clock = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> stack; // (node, next child)
+    for (std::size_t r = 0; r < n; ++r) {
+        if (parent[r] >= 0) continue;
+        stack.push_back({r, 0});
+        f.root[r] = std::int64_t(r);
+        f.enter[r] = clock++;
+        while (!stack.empty()) {
+            auto& [v, next] = stack.back();
+            if (next < nodes[v].children.size()) {
+                const auto c = std::size_t(nodes[v].children[next++]);
+                if (parent[c] != std::int64_t(v) || f.root[c] >= 0) continue; // not its tree edge
+                f.root[c] = std::int64_t(r);
+                f.enter[c] = clock++;
+                stack.push_back({c, 0});
+                continue;
+            }
+            f.leave[v] = clock++;
+            stack.pop_back();
+        }
+    }
+    return f;
 }
 
-bool is_ancestor_or_self(const std::vector<std::int64_t>& parent, std::int64_t ancestor, std::int64_t n) {
-    for (std::size_t steps = 0; steps <= parent.size() && n >= 0; ++steps) {
-        if (n == ancestor) return true;
-        n = parent[std::size_t(n)];
+// Upper bounds of what the scene builder makes of a mesh, per instance.
+struct MeshSize {
+    std::int64_t triangles = 0, vertices = 0;
+};
+
+std::vector<MeshSize> mesh_sizes(const Context& ctx) {
+    std::vector<MeshSize> out(ctx.size("meshes"));
+    auto zeros = [&](std::int64_t a) {
+        return a >= 0 && ctx.accessors[std::size_t(a)].buffer_view < 0 && !ctx.accessors[std::size_t(a)].sparse;
+    };
+    for (const PrimitiveInfo& p : ctx.primitives) {
+        if (zeros(p.position) || (p.indices >= 0 && ctx.accessors[std::size_t(p.indices)].buffer_view < 0))
+            continue; // not rendered (see make_parser_input)
+        std::int64_t count = std::max<std::int64_t>(p.vertex_count, 0);
+        if (p.indices >= 0 && ctx.accessors[std::size_t(p.indices)].defined)
+            count = ctx.accessors[std::size_t(p.indices)].count;
+        MeshSize& m = out[p.mesh];
+        if (p.mode == 4) m.triangles += count / 3;
+        else if (p.mode == 5 || p.mode == 6) m.triangles += std::max<std::int64_t>(count - 2, 0);
+        m.vertices += std::max<std::int64_t>(p.vertex_count, 0);
     }
-    return false;
+    return out;
 }
 
 } // namespace
@@ -181,8 +231,9 @@ bool is_ancestor_or_self(const std::vector<std::int64_t>& parent, std::int64_t a
 void check_nodes_and_scenes(Context& ctx) {
     const std::size_t count = ctx.size("nodes");
     std::vector<NodeInfo> nodes(count);
+    std::vector<std::vector<std::size_t>> child_at(count); // position of each child in "children"
     for (std::size_t i = 0; i < count; ++i)
-        if (const Json* o = ctx.item("nodes", i)) nodes[i] = check_node(ctx, *o, child_path("nodes", i));
+        if (const Json* o = ctx.item("nodes", i)) nodes[i] = check_node(ctx, *o, child_path("nodes", i), &child_at[i]);
 
     // One parent per node.
     std::vector<std::int64_t>& parent = ctx.node_parent;
@@ -191,10 +242,7 @@ void check_nodes_and_scenes(Context& ctx) {
         for (std::size_t k = 0; k < nodes[p].children.size(); ++k) {
             const std::int64_t c = nodes[p].children[k];
             if (parent[std::size_t(c)] >= 0) {
-                const Json& arr = (*ctx.item("nodes", p))["children"];
-                std::size_t at = 0;
-                while (at < arr.size() && !(is_integer(arr[at]) && as_integer(arr[at]) == c)) ++at;
-                ctx.report.error(child_path(child_path(child_path("nodes", p), "children"), at),
+                ctx.report.error(child_path(child_path(child_path("nodes", p), "children"), child_at[p][k]),
                                  "node " + std::to_string(c) + " already has parent node " +
                                      std::to_string(parent[std::size_t(c)]));
                 continue;
@@ -207,8 +255,27 @@ void check_nodes_and_scenes(Context& ctx) {
     const std::vector<char> in_loop = nodes_on_cycles(nodes);
     for (std::size_t i = 0; i < count; ++i)
         if (in_loop[i]) ctx.report.error(child_path("nodes", i), "node is part of a loop in the node hierarchy");
+    const Forest forest = make_forest(nodes, parent);
+
+    // Skinned nodes, by the tree they are in, with the trees of their joints.
+    std::vector<std::vector<std::size_t>> skinned_in_tree(count);
+    std::vector<std::vector<std::int64_t>> joint_trees(count);
+    for (std::size_t n = 0; n < count; ++n) {
+        if (nodes[n].skin < 0 || nodes[n].mesh < 0 || forest.root[n] < 0) continue;
+        const Json* skin = ctx.item("skins", std::size_t(nodes[n].skin));
+        const auto joints = skin ? skin->find("joints") : Json::const_iterator();
+        if (!skin || joints == skin->end() || !joints->is_array()) continue;
+        std::set<std::int64_t> trees;
+        for (const Json& j : *joints)
+            if (is_integer(j) && as_integer(j) >= 0 && std::size_t(as_integer(j)) < count)
+                trees.insert(forest.root[std::size_t(as_integer(j))]);
+        joint_trees[n].assign(trees.begin(), trees.end());
+        skinned_in_tree[std::size_t(forest.root[n])].push_back(n);
+    }
 
     // Scenes: unique root nodes; skinned nodes need their joints in the scene.
+    std::size_t skin_work = 0;
+    constexpr std::size_t kMaxSkinWork = std::size_t(1) << 24; // past this the (rare) rule is not checked
     for (std::size_t s = 0; s < ctx.size("scenes"); ++s) {
         const Json* obj = ctx.item("scenes", s);
         if (!obj) continue;
@@ -217,46 +284,82 @@ void check_nodes_and_scenes(Context& ctx) {
         r.known_members({"nodes", "name"});
         r.extensions(Kind::scene);
         r.string("name", false);
-        const auto roots = r.indices("nodes", "nodes", false);
+        std::vector<std::size_t> at;
+        const auto roots = r.indices("nodes", "nodes", false, &at);
         if (!roots) continue;
-        const Json& arr = *r.find("nodes");
-        std::vector<char> in_scene(count, 0);
-        std::vector<std::int64_t> stack;
+        for (std::size_t k = 0; k < roots->size(); ++k) {
+            const auto root = std::size_t((*roots)[k]);
+            if (parent[root] >= 0 || in_loop[root])
+                ctx.report.error(child_path(r.at("nodes"), at[k]), "node " + std::to_string(root) + " is not a root node");
+        }
+        const std::set<std::int64_t> trees(roots->begin(), roots->end());
         for (std::int64_t root : *roots) {
-            if (parent[std::size_t(root)] >= 0 || in_loop[std::size_t(root)]) {
-                std::size_t at = 0;
-                while (at < arr.size() && !(is_integer(arr[at]) && as_integer(arr[at]) == root)) ++at;
-                ctx.report.error(child_path(r.at("nodes"), at), "node " + std::to_string(root) + " is not a root node");
+            for (std::size_t n : skinned_in_tree[std::size_t(root)]) {
+                if ((skin_work += joint_trees[n].size() + 1) > kMaxSkinWork) break;
+                for (std::int64_t t : joint_trees[n])
+                    if (t < 0 || !trees.count(t)) {
+                        ctx.report.error(child_path("nodes", n), "node with a skinned mesh is used in scene " +
+                                                                     std::to_string(s) + ", which does not contain "
+                                                                     "all joints of its skin");
+                        break;
+                    }
             }
-            stack.push_back(root);
-        }
-        while (!stack.empty()) {
-            const std::int64_t n = stack.back();
-            stack.pop_back();
-            if (in_scene[std::size_t(n)]) continue;
-            in_scene[std::size_t(n)] = 1;
-            for (std::int64_t c : nodes[std::size_t(n)].children) stack.push_back(c);
-        }
-        for (std::size_t n = 0; n < count; ++n) {
-            if (!in_scene[n] || nodes[n].skin < 0 || nodes[n].mesh < 0) continue;
-            const Json* skin = ctx.item("skins", std::size_t(nodes[n].skin));
-            if (!skin) continue;
-            const auto joints = skin->find("joints");
-            if (joints == skin->end() || !joints->is_array()) continue;
-            for (const Json& j : *joints)
-                if (is_integer(j) && as_integer(j) >= 0 && std::size_t(as_integer(j)) < count &&
-                    !in_scene[std::size_t(as_integer(j))]) {
-                    ctx.report.error(child_path("nodes", n), "node with a skinned mesh is used in scene " +
-                                                                 std::to_string(s) + ", which does not contain joint " +
-                                                                 std::to_string(as_integer(j)) + " of its skin");
-                    break;
-                }
         }
     }
+
+    // What the builder will instance: the default scene's trees (or every
+    // root when there are no scenes) must stay within memory limits.
+    std::vector<std::int64_t> roots;
+    std::string where = "nodes";
+    const std::size_t scenes = ctx.size("scenes");
+    if (scenes > 0) {
+        std::size_t s = 0;
+        if (const auto it = ctx.root->find("scene"); it != ctx.root->end() && is_integer(*it) && as_integer(*it) >= 0 &&
+                                                    std::size_t(as_integer(*it)) < scenes)
+            s = std::size_t(as_integer(*it));
+        where = child_path("scenes", s);
+        if (const Json* scene = ctx.item("scenes", s))
+            if (const auto ns = scene->find("nodes"); ns != scene->end() && ns->is_array())
+                for (const Json& v : *ns)
+                    if (is_integer(v) && as_integer(v) >= 0 && std::size_t(as_integer(v)) < count)
+                        roots.push_back(as_integer(v));
+    } else {
+        for (std::size_t n = 0; n < count; ++n)
+            if (parent[n] < 0) roots.push_back(std::int64_t(n));
+    }
+    const std::vector<MeshSize> sizes = mesh_sizes(ctx);
+    MeshSize total;
+    std::vector<char> seen(count, 0);
+    std::vector<std::int64_t> stack(roots.begin(), roots.end());
+    while (!stack.empty()) {
+        const auto n = std::size_t(stack.back());
+        stack.pop_back();
+        if (seen[n]) continue;
+        seen[n] = 1;
+        if (nodes[n].mesh >= 0) {
+            total.triangles += sizes[std::size_t(nodes[n].mesh)].triangles;
+            total.vertices += sizes[std::size_t(nodes[n].mesh)].vertices;
+        }
+        for (std::int64_t c : nodes[n].children) stack.push_back(c);
+    }
+    if (total.triangles > kMaxSceneTriangles || total.vertices > kMaxSceneTriangles)
+        ctx.report.error(where, "the scene instances up to " + std::to_string(total.triangles) + " triangles and " +
+                                    std::to_string(total.vertices) + " vertices, more than the " +
+                                    std::to_string(kMaxSceneTriangles) + " this loader accepts");
 }
 
 void check_skins(Context& ctx) {
-    const std::vector<std::int64_t>& parent = ctx.node_parent;
+    const std::size_t count = ctx.size("nodes");
+    std::vector<NodeInfo> nodes(count);
+    for (std::size_t i = 0; i < count; ++i)
+        if (const Json* o = ctx.item("nodes", i)) {
+            const auto ch = o->find("children");
+            if (ch == o->end() || !ch->is_array()) continue;
+            for (const Json& c : *ch)
+                if (is_integer(c) && as_integer(c) >= 0 && std::size_t(as_integer(c)) < count)
+                    nodes[i].children.push_back(as_integer(c));
+        }
+    const Forest forest = make_forest(nodes, ctx.node_parent);
     for (std::size_t s = 0; s < ctx.size("skins"); ++s) {
         const Json* obj = ctx.item("skins", s);
         if (!obj) continue;
@@ -289,17 +392,14 @@ void check_skins(Context& ctx) {
         if (!joints) continue;
         const Json& jarr = *r.find("joints");
         bool common = joints->size() == jarr.size() && !joints->empty();
-        std::int64_t root = -2;
-        for (std::int64_t j : *joints) {
-            const std::int64_t top = root_of(parent, j);
-            if (top < 0 || (root != -2 && top != root)) common = false;
-            root = top;
-        }
+        for (std::int64_t j : *joints)
+            if (forest.root[std::size_t(j)] < 0 || forest.root[std::size_t(j)] != forest.root[std::size_t(joints->front())])
+                common = false;
         if (!common) {
             ctx.report.error(r.at("joints"), "joints do not have a common root");
         } else if (skeleton) {
             for (std::int64_t j : *joints)
-                if (!is_ancestor_or_self(parent, *skeleton, j)) {
+                if (!forest.ancestor_or_self(*skeleton, j)) {
                     ctx.report.error(r.at("skeleton"), "skeleton node " + std::to_string(*skeleton) +
                                                            " is not a common root of the joints");
                     break;

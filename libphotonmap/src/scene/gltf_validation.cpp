@@ -25,12 +25,13 @@ std::string format_issue(const gltf::Issue& issue) {
 void throw_if_errors(const gltf::Report& report, const std::string& source) {
     const auto& errors = report.errors();
     if (errors.empty()) return;
+    const std::size_t total = report.error_count();
     std::string message = source + ": " + format_issue(errors.front());
-    if (errors.size() > 1) {
-        message += " (and " + std::to_string(errors.size() - 1) + " more error" + (errors.size() > 2 ? "s" : "") + ": ";
+    if (total > 1) {
+        message += " (and " + std::to_string(total - 1) + " more error" + (total > 2 ? "s" : "") + ": ";
         for (std::size_t i = 1; i < std::min(errors.size(), kMaxErrorsInMessage); ++i)
             message += (i > 1 ? "; " : "") + format_issue(errors[i]);
-        if (errors.size() > kMaxErrorsInMessage) message += "; ...";
+        if (total > kMaxErrorsInMessage) message += "; ...";
         message += ")";
     }
     throw SceneError(message);
@@ -135,7 +136,7 @@ PreparedGltf prepare_gltf(std::span<const unsigned char> bytes, const GltfValida
     gltf::check_nodes_and_scenes(ctx);
     gltf::check_skins(ctx);
     gltf::check_animations(ctx);
-    if (ctx.report.errors().empty()) gltf::check_accessor_data(ctx);
+    if (!ctx.report.has_errors()) gltf::check_accessor_data(ctx);
     throw_if_errors(ctx.report, source);
 
     PreparedGltf out = gltf::make_parser_input(ctx, std::move(*doc));

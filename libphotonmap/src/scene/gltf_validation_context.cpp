@@ -11,6 +11,7 @@ namespace pm::detail::gltf {
 namespace {
 
 constexpr std::size_t kMaxWarnings = 64;
+constexpr std::size_t kMaxErrors = 256;
 
 bool is_identifier(std::string_view key) {
     if (key.empty() || !(std::isalpha((unsigned char)key[0]) || key[0] == '_')) return false;
@@ -111,6 +112,14 @@ std::string describe(const Json& v) {
     }
     if (text.size() > 60) text = text.substr(0, 57) + "...";
     return text;
+}
+
+void Report::error(const std::string& path, std::string message) {
+    if (m_errors.size() >= kMaxErrors) {
+        ++m_dropped_errors;
+        return;
+    }
+    m_errors.push_back({path, std::move(message)});
 }
 
 void Report::warning(const std::string& path, std::string message) {
@@ -440,7 +449,7 @@ std::optional<std::vector<double>> ObjectReader::numbers(std::string_view key, b
 }
 
 std::optional<std::vector<std::int64_t>> ObjectReader::indices(std::string_view key, std::string_view collection,
-                                                               bool required) const {
+                                                               bool required, std::vector<std::size_t>* positions) const {
     const Json* arr = array(key, required);
     if (!arr) return std::nullopt;
     const std::string p = at(key);
@@ -465,6 +474,7 @@ std::optional<std::vector<std::int64_t>> ObjectReader::indices(std::string_view 
             continue;
         }
         out.push_back(v);
+        if (positions) positions->push_back(i);
     }
     return out;
 }

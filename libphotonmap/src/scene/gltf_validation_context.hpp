@@ -33,17 +33,22 @@ struct Issue {
     std::string message;
 };
 
+// Issues found so far. Only the first few hundred are kept (a broken file
+// can have millions); the rest are counted.
 class Report {
 public:
-    void error(const std::string& path, std::string message) { m_errors.push_back({path, std::move(message)}); }
+    void error(const std::string& path, std::string message);
     void warning(const std::string& path, std::string message);
     const std::vector<Issue>& errors() const { return m_errors; }
     const std::vector<Issue>& warnings() const { return m_warnings; }
+    bool has_errors() const { return !m_errors.empty(); }
+    std::size_t error_count() const { return m_errors.size() + m_dropped_errors; }
     std::size_t dropped_warnings() const { return m_dropped; }
 
 private:
     std::vector<Issue> m_errors;
     std::vector<Issue> m_warnings;
+    std::size_t m_dropped_errors = 0;
     std::size_t m_dropped = 0;
 };
 
@@ -151,6 +156,8 @@ struct Context {
     std::vector<char> mesh_skinned;         // some primitive has JOINTS_0
     std::vector<DataCheck> data_checks;
     std::vector<std::int64_t> node_parent;  // -1 for roots
+    // (JSON path, texCoord) of every texture binding, per material; filled on first use.
+    std::vector<std::optional<std::vector<std::pair<std::string, std::int64_t>>>> material_bindings;
 
     // Number of elements of a top-level collection ("accessors", ...) or of
     // an extension's ("KHR_lights_punctual.lights", "KHR_materials_variants.variants").
@@ -205,9 +212,10 @@ public:
     // An array of numbers of one of the given lengths, each element in range.
     std::optional<std::vector<double>> numbers(std::string_view key, bool required,
                                                std::initializer_list<std::size_t> lengths, Range range = {}) const;
-    // An array of unique indices into `collection` (unresolved ones are left out).
-    std::optional<std::vector<std::int64_t>> indices(std::string_view key, std::string_view collection,
-                                                     bool required) const;
+    // An array of unique indices into `collection` (unresolved ones are left
+    // out); `positions` receives where each kept one is in the array.
+    std::optional<std::vector<std::int64_t>> indices(std::string_view key, std::string_view collection, bool required,
+                                                     std::vector<std::size_t>* positions = nullptr) const;
     // A string that should be one of `values` (a warning otherwise, as in the validator).
     std::optional<std::string> enumeration(std::string_view key, bool required,
                                            std::initializer_list<std::string_view> values) const;
