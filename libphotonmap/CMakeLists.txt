@@ -49,6 +49,7 @@ add_library(photonmap SHARED
   src/scene/scene.cpp
   src/settings/quality.cpp
   src/settings/settings_json.cpp
+  src/settings/validate.cpp
 )
 add_library(photonmap::photonmap ALIAS photonmap)
 set_target_properties(photonmap PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

@@ -57,15 +57,6 @@ glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3&
 
 } // namespace detail
 
-void validate(const PhotonSettings& s) {
-    constexpr std::uint64_t kMaxPhotons = 200'000'000;
-    if (s.global_photons > kMaxPhotons) throw SettingsError("global_photons must be <= 2e8");
-    if (s.caustic_photons > kMaxPhotons) throw SettingsError("caustic_photons must be <= 2e8");
-    if (s.max_depth < 1 || s.max_depth > 1000) throw SettingsError("max_depth must be in [1, 1000]");
-    if (s.global_k < 1 || s.global_k > 10000) throw SettingsError("global_k must be in [1, 10000]");
-    if (!(s.global_radius > 0.0 && s.global_radius <= 1.0)) throw SettingsError("global_radius must be in (0, 1]");
-    if (s.irradiance_stride < 1) throw SettingsError("irradiance_stride must be >= 1");
-}
 
 std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const PhotonSettings& settings,
                                                     const BuildOptions& options) {
