@@ -60,7 +60,7 @@ std::string usage_text() {
   --http-threads N         HTTP worker threads (default 32; an idle keep-alive connection holds one)
   --queue-length N         frames waiting for a render worker before 429 (default 16)
   --max-body-bytes N       largest upload, e.g. 256M (default 256M; larger: 413)
-  --max-pixels N           largest width x height (default 16777216)
+  --max-pixels N           largest width x height (default 4194304 = 2048 x 2048)
   --max-spp N              most samples per pixel (default 1024)
   --max-photons N          most global or caustic photons per scene (default 50000000)
   --max-wait-seconds S     longest a frame waits for a build before 503 (default 60)

@@ -8,7 +8,7 @@ namespace pmd {
 
 struct Limits {
     std::size_t max_body_bytes = std::size_t(256) << 20;   // --max-body-bytes
-    std::uint64_t max_pixels = 4096ull * 4096ull;          // --max-pixels (width x height)
+    std::uint64_t max_pixels = 2048ull * 2048ull;          // --max-pixels (width x height; ~84 bytes each while rendering)
     int max_spp = 1024;                                    // --max-spp
     std::uint64_t max_photons = 50'000'000;                // --max-photons (each of global, caustic)
     double max_wait_seconds = 60.0;                        // --max-wait-seconds (frame waiting for a build)

@@ -155,3 +155,15 @@ def test_wrong_method_is_405(server, cornell_id):
         r = server.request(method, path, data=b"x")
         assert_error(r, 405, "method_not_allowed")
         assert r.headers["Allow"], r.headers
+
+
+def test_limits_are_configurable_and_named(start_server, cornell_bytes):
+    srv = start_server("--max-pixels", "4096", "--max-spp", "8", "--max-photons", "30000")
+    assert_error(srv.upload(cornell_bytes, {"global_photons": 40000, "caustic_photons": 1000}), 400,
+                 "bad_request", "--max-photons")
+    sid = srv.upload(cornell_bytes, {"global_photons": 20000, "caustic_photons": 20000}).json()["id"]
+    assert_error(srv.get(f"/v1/scenes/{sid}/frame", params={"width": 128, "height": 64}), 400, "bad_request",
+                 "--max-pixels")
+    assert_error(srv.get(f"/v1/scenes/{sid}/frame", params={"width": 64, "height": 64, "spp": 9}), 400,
+                 "bad_request", "--max-spp")
+    assert srv.get(f"/v1/scenes/{sid}/frame", params={"width": 64, "height": 64, "spp": 8}).status_code == 200
