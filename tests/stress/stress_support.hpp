@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -99,6 +100,15 @@ inline double max_value(const Image& img) {
     double m = 0.0;
     for (float v : img.rgb) m = std::max(m, double(v));
     return m;
+}
+
+// The q-quantile (0..1) of all values of the image.
+inline double percentile(const Image& img, double q) {
+    std::vector<float> v = img.rgb;
+    if (v.empty()) return 0.0;
+    const std::size_t k = std::min(v.size() - 1, std::size_t(q * double(v.size())));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+    return v[k];
 }
 
 // The centre (1 - 2 margin) fraction of the frame.
