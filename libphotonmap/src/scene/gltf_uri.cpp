@@ -186,7 +186,8 @@ UriKind classify_uri(std::string_view uri, std::string& error) {
 }
 
 std::optional<std::vector<unsigned char>> read_relative_uri(const ResourceAccess& access, std::string_view uri,
-                                                            std::size_t max_bytes, std::string& error) {
+                                                            std::size_t max_bytes, std::string& error,
+                                                            std::uintmax_t* file_size) {
     if (!access.allow_external_files) {
         error = "external uri '" + std::string(uri) +
                 "' refused: only self-contained input (GLB or data: URIs) is accepted";
@@ -217,6 +218,7 @@ std::optional<std::vector<unsigned char>> read_relative_uri(const ResourceAccess
         error = "cannot read resource (" + std::string(uri) + ")";
         return std::nullopt;
     }
+    if (file_size) *file_size = size;
     const std::size_t n = std::size_t(std::min<std::uintmax_t>(size, max_bytes));
     std::vector<unsigned char> bytes(n);
     if (n > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(n))) {

@@ -3,6 +3,7 @@
 // relative references resolved against the document's folder, and the
 // policy for everything else.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -32,9 +33,11 @@ enum class UriKind { relative, absolute, invalid };
 UriKind classify_uri(std::string_view uri, std::string& error);
 
 // Reads the file a relative URI names (percent-decoded, relative to
-// base_dir), at most max_bytes of it. Fails when external files are not
-// allowed, the file is missing or cannot be read.
+// base_dir), at most max_bytes of it; `file_size` receives its full size.
+// Fails when external files are not allowed, the file is missing or cannot
+// be read.
 std::optional<std::vector<unsigned char>> read_relative_uri(const ResourceAccess& access, std::string_view uri,
-                                                            std::size_t max_bytes, std::string& error);
+                                                            std::size_t max_bytes, std::string& error,
+                                                            std::uintmax_t* file_size = nullptr);
 
 } // namespace pm::detail::gltf

@@ -10,9 +10,8 @@ namespace pm::detail::gltf {
 
 namespace {
 
-// Images larger than this are not inspected (their headers would still be
-// fine to read, but nothing here needs them).
-constexpr std::size_t kMaxImageBytes = std::size_t(1) << 30;
+// Image files are read up to this size; larger ones are not inspected.
+constexpr std::size_t kMaxImageBytes = std::size_t(64) << 20;
 
 void resolve_buffer_data(Context& ctx, BufferInfo& b, const ObjectReader& r, std::size_t index,
                          std::span<const unsigned char> glb_bin, bool has_glb_bin, const ResourceAccess& access) {
@@ -328,15 +327,16 @@ void check_image_object(Context& ctx, std::size_t index, const Json& obj, const 
                     ctx.report.warning(up, "non-relative URI '" + *uri + "' is never fetched");
                 return;
             }
-            auto file = read_relative_uri(access, *uri, kMaxImageBytes, error);
+            std::uintmax_t size = 0;
+            auto file = read_relative_uri(access, *uri, kMaxImageBytes, error, &size);
             if (!file) {
                 ctx.report.error(up, error);
                 return;
             }
-            owned = std::move(*file);
+            if (size <= kMaxImageBytes) owned = std::move(*file); // larger ones exist but are not inspected
         }
         bytes = owned;
-        have_bytes = true;
+        have_bytes = !bytes.empty() || is_data_uri(*uri);
     }
 
     if (have_bytes) {
