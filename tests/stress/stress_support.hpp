@@ -111,6 +111,21 @@ inline double percentile(const Image& img, double q) {
     return v[k];
 }
 
+// Median of the channel-averaged pixels in a rectangle: unlike the mean, one
+// firefly cannot move it (area lights are sampled by area, so a shading point
+// next to an emitter's edge draws an unbiased but heavy-tailed 1/d^2 sample).
+inline double median(const Image& img, const PixelRect& r) {
+    std::vector<double> v;
+    for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) {
+            const std::size_t i = (std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 3;
+            v.push_back((double(img.rgb[i]) + img.rgb[i + 1] + img.rgb[i + 2]) / 3.0);
+        }
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
 // The centre (1 - 2 margin) fraction of the frame.
 inline PixelRect centre(const Image& img, double margin) {
     return {int(img.width * margin), int(img.height * margin), int(img.width * (1.0 - margin)),

@@ -204,13 +204,9 @@ TEST(Glass, NestedAndTouchingDielectricsConserveFlux) {
     const pm::Image& img = v.frame.layer(pm::Layer::combined);
     EXPECT_NEAR(pm::stress::mean(img) / kFurnaceL, 1.0, 0.1);
     for (int by = 0; by < img.height; by += 6)
-        for (int bx = 0; bx < img.width; bx += 6) {
-            std::vector<float> block;
-            for (int y = by; y < by + 6; ++y)
-                for (int x = bx; x < bx + 6; ++x) block.push_back(pm::stress::pixel(img, x, y));
-            std::nth_element(block.begin(), block.begin() + 18, block.end());
-            EXPECT_NEAR(block[18] / kFurnaceL, 1.0, 0.2) << "median of block " << bx << ", " << by;
-        }
+        for (int bx = 0; bx < img.width; bx += 6)
+            EXPECT_NEAR(pm::stress::median(img, {bx, by, bx + 6, by + 6}) / kFurnaceL, 1.0, 0.2)
+                << "median of block " << bx << ", " << by;
 }
 
 TEST(Glass, IorOneGlassIsTheSameImageAsNoGlass) {
