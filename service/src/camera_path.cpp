@@ -4,7 +4,10 @@
 
 #include <nlohmann/json.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <glm/ext/vector_double3.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pmd {
@@ -32,7 +35,8 @@ glm::vec3 vec3_at(const nlohmann::json& obj, const char* key, const std::string&
 Pose pose_from_json(const nlohmann::json& j, const std::string& where) {
     if (!j.is_object()) throw PathError(where + ": expected an object {eye, target, up, yfov}");
     for (const auto& [k, v] : j.items())
-        if (k != "eye" && k != "target" && k != "up" && k != "yfov") throw PathError(where + ": unknown key '" + k + "'");
+        if (k != "eye" && k != "target" && k != "up" && k != "yfov" && k != "name")
+            throw PathError(where + ": unknown key '" + k + "'"); // "name": a camera_poses entry as given
     Pose p;
     const glm::vec3 default_up(0.0f, 1.0f, 0.0f);
     p.eye = vec3_at(j, "eye", where, nullptr);
@@ -66,6 +70,23 @@ glm::vec3 catmull_rom(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3&
 
 pm::Camera Pose::camera() const { return pm::Camera::look_at(eye, target, up, yfov); }
 
+std::optional<std::size_t> matching_camera(const std::vector<pm::Camera>& cameras, const pm::Camera& c) {
+    constexpr double kTolerance = 1e-6;
+    auto sin_angle = [](const glm::vec3& a, const glm::vec3& b) { // both unit length
+        const glm::dvec3 x = glm::cross(glm::dvec3(a), glm::dvec3(b));
+        return glm::dot(glm::dvec3(a), glm::dvec3(b)) > 0.0 ? glm::length(x) : 1.0;
+    };
+    for (std::size_t i = 0; i < cameras.size(); ++i) {
+        const pm::Camera& s = cameras[i];
+        const double scale = std::max(1.0, double(glm::length(s.eye)));
+        if (glm::length(glm::dvec3(c.eye) - glm::dvec3(s.eye)) <= kTolerance * scale &&
+            sin_angle(c.forward, s.forward) <= kTolerance && sin_angle(c.up, s.up) <= kTolerance &&
+            std::abs(double(c.yfov) - double(s.yfov)) <= kTolerance)
+            return i;
+    }
+    return std::nullopt;
+}
+
 std::vector<Pose> interpolate_keyframes(const std::vector<Pose>& keys, int frames) {
     std::vector<Pose> out;
     if (keys.empty() || frames <= 0) return out;
@@ -90,7 +111,8 @@ std::vector<Pose> interpolate_keyframes(const std::vector<Pose>& keys, int frame
         const glm::vec3 up = (1.0f - t) * k1.up + t * k2.up;
         p.up = glm::length(up) > 1e-6f ? glm::normalize(up) : k1.up;
         p.yfov = (1.0f - t) * k1.yfov + t * k2.yfov;
-        if (f == frames - 1) p = keys.back(); // exact end, free of rounding
+        if (t == 0.0f) p = k1;                // exactly on a keyframe: free of rounding
+        if (f == frames - 1) p = keys.back();
         out.push_back(p);
     }
     return out;

@@ -5,6 +5,7 @@
 #include <photonmap/camera.hpp>
 
 #include <glm/vec3.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,6 +41,15 @@ CameraPath parse_camera_path(const nlohmann::json& body, int max_frames);
 // and ends on the first and last), normalised lerp of up, linear yfov.
 // Frame 0 is the first keyframe, frame `frames`-1 the last.
 std::vector<Pose> interpolate_keyframes(const std::vector<Pose>& keyframes, int frames);
+
+// Index of the camera in `cameras` that `c` equals up to float rounding (eye
+// within 1e-6 of its distance from the origin or 1e-6 m, view and up
+// directions within 1e-6 rad, yfov within 1e-6 rad), if any. A pose that only
+// rounding separates from a scene camera (its published eye/target, an orbit
+// starting there) then renders exactly that camera: the difference is far
+// below a pixel (1e-6 rad is 1/1000 of a pixel at 512 px) but would change the
+// frame's bits.
+std::optional<std::size_t> matching_camera(const std::vector<pm::Camera>& cameras, const pm::Camera& c);
 
 nlohmann::json to_json(const Pose& pose);
 nlohmann::json to_json(const CameraPath& path);

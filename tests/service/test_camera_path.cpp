@@ -73,3 +73,18 @@ TEST(CameraPath, RefusesMalformedBodies) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(CameraPath, PosesOnlyRoundingAwayFromASceneCameraMatchIt) {
+    const pm::Camera scene_cam = pm::Camera::look_at({0, 0, 3.9f}, {0, 0, 2.9f}, {0, 1, 0}, 0.686f);
+    const std::vector<pm::Camera> cams = {pm::Camera::look_at({1, 0, 0}, {0, 0, 0}, {0, 1, 0}, 0.5f), scene_cam};
+    // Same view, target elsewhere on the ray: rounding differs, the camera is the same.
+    EXPECT_EQ(pmd::matching_camera(cams, pm::Camera::look_at({0, 0, 3.9f}, {0, 0, 0}, {0, 1, 0}, 0.686f)), 1u);
+    EXPECT_FALSE(pmd::matching_camera(cams, pm::Camera::look_at({0, 0, 3.9f}, {0.001f, 0, 0}, {0, 1, 0}, 0.686f)));
+    EXPECT_FALSE(pmd::matching_camera(cams, pm::Camera::look_at({0, 0, 3.9f}, {0, 0, 0}, {0, 1, 0}, 0.7f)));
+    EXPECT_FALSE(pmd::matching_camera(cams, pm::Camera::look_at({0, 0, 3.9f}, {0, 0, 0}, {0, -1, 0}, 0.686f)));
+    EXPECT_FALSE(pmd::matching_camera(cams, pm::Camera::look_at({0, 0, 3.8f}, {0, 0, 0}, {0, 1, 0}, 0.686f)));
+}
+
+} // namespace

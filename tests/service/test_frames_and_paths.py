@@ -84,6 +84,19 @@ def test_frame_at_scene_camera_equals_library_render(server, cornell_id, cornell
     assert r.content == png.read_bytes(), "the service's frame differs from the library's"
 
 
+def test_pose_at_the_scene_camera_renders_that_camera(server, cornell_id):
+    """A look-at pose that only float rounding separates from the scene's camera
+    (eye and a target elsewhere on its view ray) renders exactly that camera."""
+    cam0 = server.get(f"/v1/scenes/{cornell_id}/frame", params={**SMALL_FRAME, "camera": 0}).content
+    pose = server.scene(cornell_id)["camera_poses"][0]
+    same = {**SMALL_FRAME, "eye": "0,0,3.9000000953674316", "target": "0,0,0", "yfov": repr(pose["yfov"])}
+    assert server.get(f"/v1/scenes/{cornell_id}/frame", params=same).content == cam0
+    moved = {**same, "target": "0.001,0,0"}
+    assert server.get(f"/v1/scenes/{cornell_id}/frame", params=moved).content != cam0
+    r = server.post(f"/v1/scenes/{cornell_id}/paths", json={"poses": [pose]})
+    assert server.get(f"/v1/scenes/{cornell_id}/paths/{r.json()['id']}/frames/0", params=SMALL_FRAME).content == cam0
+
+
 def test_camera_path_frames_reuse_the_cached_maps(server, cornell_id):
     """≥ 8 poses, fetched in parallel and out of order: no photon is traced and
     no kd-tree built while they render, and the scene was built exactly once."""

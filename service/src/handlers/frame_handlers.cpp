@@ -2,6 +2,7 @@
 // code serves the frames of camera paths (path_handlers.cpp).
 #include "frame_handlers.hpp"
 #include "../api_error.hpp"
+#include "../camera_path.hpp"
 #include "../frame_job.hpp"
 
 #include <photonmap/error.hpp>
@@ -73,7 +74,13 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     AssetsPtr assets = acquire_assets(ctx, stored.id, query.wait_seconds, hit, waited_s);
 
     auto job = std::make_shared<FrameJob>();
-    // A scene camera comes from the loaded scene: exactly what the library renders.
+    // A scene camera comes from the loaded scene: exactly what the library
+    // renders. So does a pose that only float rounding separates from one.
+    if (camera) {
+        const pm::Scene& scene = *assets->scene;
+        const std::vector<pm::Camera> own = scene.cameras().empty() ? std::vector{scene.camera(0)} : scene.cameras();
+        if (const auto i = matching_camera(own, *camera)) camera = own[*i];
+    }
     job->camera = camera ? *camera : assets->scene->camera(std::get<SceneCamera>(query.camera).index);
     job->assets = std::move(assets);
     job->settings = query.render;
