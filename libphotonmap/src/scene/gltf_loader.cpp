@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -293,8 +294,10 @@ private:
                 std::uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
                 if (flip_winding) std::swap(b, c);
                 const glm::vec3 ng = glm::cross(out.positions[b] - out.positions[a], out.positions[c] - out.positions[a]);
-                const float len = glm::length(ng);
-                if (!(len > 0.0f) || !std::isfinite(len)) {
+                // The passes normalise ng with denormals flushed to zero: a squared length
+                // below FLT_MIN (a sliver ~1e-19 m wide) would give them a NaN normal.
+                const float len2 = glm::dot(ng, ng);
+                if (!(len2 >= std::numeric_limits<float>::min()) || !std::isfinite(len2)) {
                     ++dropped;
                     continue;
                 }
