@@ -3,7 +3,7 @@
 //
 //   accuracy_vs_time --scene S.gltf --reference R.exr [--regions regions.json]
 //                    [--grid full|smoke|effects] [--seeds N] [--width N]
-//                    [--out results.csv] [--threads N]
+//                    [--out results.csv] [--append] [--sweeps a,b] [--threads N]
 // --smoke = --grid smoke --width 128 --seeds 2, and exits non-zero unless the
 // error falls as photons grow.
 #include "bench_grid.hpp"
@@ -21,6 +21,8 @@ namespace {
 
 struct Options {
     std::string scene, reference, regions, out = "accuracy_vs_time.csv", grid = "full";
+    std::string sweeps; // comma-separated sweep names to run (empty: all)
+    bool append = false;
     int seeds = 2, width = 512, threads = 0;
     bool smoke = false;
 };
@@ -42,6 +44,8 @@ Options parse(int argc, char** argv) {
         else if (a == "--width") o.width = std::stoi(next());
         else if (a == "--threads") o.threads = std::stoi(next());
         else if (a == "--smoke") o.smoke = true;
+        else if (a == "--sweeps") o.sweeps = "," + next() + ",";
+        else if (a == "--append") o.append = true;
         else throw pm::SettingsError("unknown option " + a);
     }
     if (o.smoke) {
@@ -80,13 +84,18 @@ int main(int argc, char** argv) try {
     std::vector<pm::bench::Config> grid = opt.grid == "smoke"     ? pm::bench::smoke_grid()
                                           : opt.grid == "effects" ? pm::bench::effects_grid()
                                                                   : pm::bench::full_grid();
-    std::ofstream csv(opt.out);
-    csv << "scene,config,sweep,value,seed,width,global_photons,caustic_photons,global_k,caustic_k,caustic_radius,"
+    if (!opt.sweeps.empty())
+        std::erase_if(grid, [&](const pm::bench::Config& c) { return opt.sweeps.find("," + c.sweep + ",") == std::string::npos; });
+    const bool header = !opt.append || !std::filesystem::exists(opt.out);
+    std::ofstream csv(opt.out, opt.append ? std::ios::app : std::ios::trunc);
+    if (header) csv << "scene,config,sweep,value,seed,width,global_photons,caustic_photons,global_k,caustic_k,caustic_radius,"
            "gather_rays,spp,global_stored,caustic_stored,t_load,t_global_trace,t_global_kd,t_irradiance,"
            "t_caustic_trace,t_caustic_kd,t_build,t_camera,t_direct,t_specular,t_caustic,t_indirect,t_photons_view,"
            "t_render,t_cold_total,bytes_maps,rmse,relmse";
-    for (const auto& [name, r] : regions) csv << ",rmse_" << name;
-    csv << "\n";
+    if (header) {
+        for (const auto& [name, r] : regions) csv << ",rmse_" << name;
+        csv << "\n";
+    }
 
     std::map<int, double> mean_rmse; // for the smoke check
     const pm::BuildOptions build_opts{{}, nullptr, {opt.threads}};

@@ -30,16 +30,16 @@ void sweep(std::vector<Config>& out, const std::string& knob, const std::vector<
 
 std::vector<Config> full_grid() {
     std::vector<Config> g;
-    sweep<std::uint64_t>(g, "global_photons", {10'000, 30'000, 100'000, 200'000, 500'000, 1'000'000, 2'000'000},
+    sweep<std::uint64_t>(g, "global_photons", {10'000, 50'000, 200'000, 1'000'000, 2'000'000},
                          [](Config& c, std::uint64_t v) { c.photons.global_photons = v; });
-    sweep<std::uint64_t>(g, "caustic_photons", {100'000, 300'000, 1'000'000, 2'000'000, 5'000'000},
+    sweep<std::uint64_t>(g, "caustic_photons", {200'000, 1'000'000, 2'000'000, 5'000'000},
                          [](Config& c, std::uint64_t v) { c.photons.caustic_photons = v; });
-    sweep<int>(g, "caustic_k", {16, 32, 64, 128, 256}, [](Config& c, int v) { c.render.caustic_k = v; });
-    sweep<double>(g, "caustic_radius", {0.005, 0.01, 0.015, 0.03},
+    sweep<int>(g, "caustic_k", {16, 64, 256}, [](Config& c, int v) { c.render.caustic_k = v; });
+    sweep<double>(g, "caustic_radius", {0.0075, 0.015, 0.03},
                   [](Config& c, double v) { c.render.caustic_radius = v; });
-    sweep<int>(g, "global_k", {16, 32, 64, 128}, [](Config& c, int v) { c.photons.global_k = v; });
+    sweep<int>(g, "global_k", {16, 128}, [](Config& c, int v) { c.photons.global_k = v; });
     sweep<int>(g, "gather_rays", {1, 2, 4, 8, 16}, [](Config& c, int v) { c.render.gather_rays = v; });
-    sweep<int>(g, "spp", {1, 4, 9, 16, 25, 36, 64}, [](Config& c, int v) { c.render.spp = v; });
+    sweep<int>(g, "spp", {1, 4, 16, 36, 64}, [](Config& c, int v) { c.render.spp = v; });
     // The joint ladder: photons, samples and gather rays grow together.
     struct Rung { std::uint64_t g, c; int spp, gather; };
     const Rung ladder[] = {{20'000, 100'000, 1, 1},     {50'000, 300'000, 4, 1},   {50'000, 500'000, 4, 2},
