@@ -12,6 +12,8 @@ add_executable(stress_tests
   test_glass.cpp
   test_mirrors.cpp
   test_degenerate.cpp
+  test_photon_map_edges.cpp
+  test_photon_map_memory.cpp
 )
 target_link_libraries(stress_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(stress_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -51,7 +51,10 @@ public:
 
     const PhotonSettings& settings() const;
     const PhotonMapStats& stats() const;
-    // Bytes held by photons, precomputed irradiance and kd-trees.
+    // Bytes held by photons, precomputed irradiance and kd-trees: about 95 per
+    // stored global photon at the default settings (48 for the photon, ~31 for
+    // its kd-tree, ~16 for the irradiance at every 4th photon), at most 120
+    // (checked at 10 million photons by tests/stress/test_photon_map_memory.cpp).
     std::size_t bytes() const;
 
     const detail::PhotonMapsData& data() const { return *m_data; }
