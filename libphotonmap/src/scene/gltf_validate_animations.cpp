@@ -44,7 +44,7 @@ SamplerInfo check_sampler(Context& ctx, const Json& obj, const std::string& path
         if (info.interpolation == "CUBICSPLINE" && in->count < 2)
             ctx.report.error(ip, "CUBICSPLINE interpolation needs at least 2 keyframes, found " + std::to_string(in->count));
         no_stride(ctx, *in, ip);
-        ctx.data_checks.push_back({DataRule::animation_input, info.input, ip, 0, 4, false});
+        ctx.data_checks.push_back({DataRule::animation_input, info.input, ip, 0, false});
     }
     if (const AccessorInfo* out = defined_accessor(ctx, info.output)) no_stride(ctx, *out, s.at("output"));
     return info;
@@ -188,7 +188,7 @@ void check_animation(Context& ctx, const Json& obj, const std::string& path) {
                                          " elements, found " + std::to_string(out->count));
         }
         if (pname == "rotation")
-            ctx.data_checks.push_back({DataRule::rotation_output, s.output, sp, 0, 4, s.interpolation == "CUBICSPLINE"});
+            ctx.data_checks.push_back({DataRule::rotation_output, s.output, sp, 0, s.interpolation == "CUBICSPLINE"});
     }
 }
 

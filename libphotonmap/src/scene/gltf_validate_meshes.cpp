@@ -438,13 +438,13 @@ void check_meshes(Context& ctx) {
     for (const PrimitiveInfo& p : ctx.primitives) {
         if (p.indices >= 0)
             ctx.data_checks.push_back({DataRule::indices, p.indices, child_path(p.path, "indices"),
-                                       std::max<std::int64_t>(p.vertex_count, 0), p.mode, false});
+                                       std::max<std::int64_t>(p.vertex_count, 0), false});
         const std::string ap = child_path(p.path, "attributes");
         if (p.normal >= 0)
-            ctx.data_checks.push_back({DataRule::unit_vector, p.normal, child_path(ap, "NORMAL"), 0, 4, false});
+            ctx.data_checks.push_back({DataRule::unit_vector, p.normal, child_path(ap, "NORMAL"), 0, false});
         if (p.tangent >= 0)
-            ctx.data_checks.push_back({DataRule::tangent, p.tangent, child_path(ap, "TANGENT"), 0, 4, false});
-        for (std::int64_t c : p.colors) ctx.data_checks.push_back({DataRule::color, c, ap, 0, 4, false});
+            ctx.data_checks.push_back({DataRule::tangent, p.tangent, child_path(ap, "TANGENT"), 0, false});
+        for (std::int64_t c : p.colors) ctx.data_checks.push_back({DataRule::color, c, ap, 0, false});
     }
 }
 

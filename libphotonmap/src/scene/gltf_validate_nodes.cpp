@@ -386,7 +386,7 @@ void check_skins(Context& ctx) {
                     if (ctx.views[std::size_t(a.buffer_view)].byte_stride != 0)
                         ctx.report.error(ip, "bufferView of inverse bind matrices must not define byteStride");
                 }
-                ctx.data_checks.push_back({DataRule::inverse_bind_matrix, *ibm, ip, 0, 4, false});
+                ctx.data_checks.push_back({DataRule::inverse_bind_matrix, *ibm, ip, 0, false});
             }
         }
         if (!joints) continue;

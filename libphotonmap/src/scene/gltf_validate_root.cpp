@@ -137,8 +137,6 @@ void check_camera(Context& ctx, const Json& obj, const std::string& path) {
             else if (*mag < 0.0) ctx.report.warning(r.at(key), "xmag and ymag should not be negative");
         }
         if (zfar && znear && *zfar <= *znear) ctx.report.error(r.path(), "zfar must be greater than znear");
-    } else if (type) {
-        // An unknown type: nothing more to check (the warning is out already).
     }
 }
 

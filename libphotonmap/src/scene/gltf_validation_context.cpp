@@ -1,9 +1,10 @@
 #include "gltf_validation_context.hpp"
 
 #include <algorithm>
-#include <charconv>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 
 namespace pm::detail::gltf {

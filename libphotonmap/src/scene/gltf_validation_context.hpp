@@ -129,7 +129,6 @@ struct DataCheck {
     std::int64_t accessor = -1;
     std::string path;             // where the accessor is used
     std::int64_t vertex_count = 0; // indices: number of vertices
-    int mode = 4;                 // indices: primitive mode
     bool cubic = false;           // rotation_output: CUBICSPLINE layout
 };
 
