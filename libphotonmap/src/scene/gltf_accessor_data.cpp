@@ -119,12 +119,14 @@ private:
     const unsigned char* m_sparse_values = nullptr;
 };
 
-// Caps the number of issues one rule reports for one accessor.
+// Caps the number of issues one rule reports for one accessor; the message
+// is only built for those reported (a broken accessor has millions).
 struct Limited {
     Report& report;
     int left = kMaxIssuesPerRule;
-    void error(const std::string& path, std::string message) {
-        if (left-- > 0) report.error(path, std::move(message));
+    template <class MakeMessage>
+    void error(const std::string& path, MakeMessage&& make) {
+        if (left-- > 0) report.error(path, make());
     }
 };
 
@@ -142,11 +144,11 @@ void check_sparse_indices(Context& ctx, std::size_t index, const AccessorInfo& a
     for (std::int64_t k = 0; k < s.count; ++k) {
         const double v = read_raw(ip + k * isize, s.indices_type);
         if (k > 0 && v <= last)
-            issues.error(path, "sparse index at position " + std::to_string(k) + " (" + format_number(v) +
-                                   ") is not greater than the previous one (" + format_number(last) + ")");
+            issues.error(path, [&] { return "sparse index at position " + std::to_string(k) + " (" + format_number(v) +
+                                   ") is not greater than the previous one (" + format_number(last) + ")"; });
         if (v >= double(a.count))
-            issues.error(path, "sparse index at position " + std::to_string(k) + " (" + format_number(v) +
-                                   ") is not less than the accessor count " + std::to_string(a.count));
+            issues.error(path, [&] { return "sparse index at position " + std::to_string(k) + " (" + format_number(v) +
+                                   ") is not less than the accessor count " + std::to_string(a.count); });
         last = v;
     }
 }
@@ -168,8 +170,8 @@ void check_values(Context& ctx, std::size_t index, const AccessorInfo& a, const 
         for (int c = 0; c < n; ++c) {
             const double v = e.raw(i, c);
             if (is_float && !std::isfinite(v)) {
-                invalid.error(path, "element " + std::to_string(i * std::size_t(n) + std::size_t(c)) + " is " +
-                                        format_number(v));
+                invalid.error(path, [&] { return "element " + std::to_string(i * std::size_t(n) + std::size_t(c)) + " is " +
+                                        format_number(v); });
                 continue;
             }
             const std::size_t k = std::size_t(c);
@@ -212,12 +214,12 @@ void check_rule(Context& ctx, const DataCheck& check, const AccessorInfo& a, con
         for (std::size_t i = 0; i < count; ++i) {
             const double v = e.raw(i, 0);
             if (v == restart)
-                issues.error(check.path, "index " + std::to_string(i) + " is the primitive restart value " +
-                                             format_number(v));
+                issues.error(check.path, [&] { return "index " + std::to_string(i) + " is the primitive restart value " +
+                                             format_number(v); });
             else if (check.vertex_count > 0 && v >= double(check.vertex_count))
-                issues.error(check.path, "index " + std::to_string(i) + " has value " + format_number(v) +
+                issues.error(check.path, [&] { return "index " + std::to_string(i) + " has value " + format_number(v) +
                                              ", but there are only " + std::to_string(check.vertex_count) +
-                                             " vertices");
+                                             " vertices"; });
         }
         break;
     }
@@ -227,13 +229,13 @@ void check_rule(Context& ctx, const DataCheck& check, const AccessorInfo& a, con
             const double x = e.value(i, 0), y = e.value(i, 1), z = e.value(i, 2);
             const double len = std::sqrt(x * x + y * y + z * z);
             if (!(std::abs(len - 1.0) <= kUnitLengthVec3))
-                issues.error(check.path, "vector " + std::to_string(i) + " is not of unit length (" +
-                                             format_number(len) + ")");
+                issues.error(check.path, [&] { return "vector " + std::to_string(i) + " is not of unit length (" +
+                                             format_number(len) + ")"; });
             if (check.rule == DataRule::tangent && e.components() == 4) {
                 const double w = e.value(i, 3);
                 if (w != 1.0 && w != -1.0)
-                    issues.error(check.path, "tangent " + std::to_string(i) + " has w = " + format_number(w) +
-                                                 "; it must be 1 or -1");
+                    issues.error(check.path, [&] { return "tangent " + std::to_string(i) + " has w = " + format_number(w) +
+                                                 "; it must be 1 or -1"; });
             }
         }
         break;
@@ -244,8 +246,10 @@ void check_rule(Context& ctx, const DataCheck& check, const AccessorInfo& a, con
             for (int c = 0; c < e.components(); ++c) {
                 const double v = e.raw(i, c);
                 if (v < 0.0 || v > 1.0)
-                    issues.error(check.path, "colour element " + std::to_string(i * std::size_t(e.components()) + std::size_t(c)) +
-                                                 " is not clamped to 0..1: " + format_number(v));
+                    issues.error(check.path, [&] {
+                        return "colour element " + std::to_string(i * std::size_t(e.components()) + std::size_t(c)) +
+                               " is not clamped to 0..1: " + format_number(v);
+                    });
             }
         break;
     }
@@ -253,10 +257,15 @@ void check_rule(Context& ctx, const DataCheck& check, const AccessorInfo& a, con
         double last = 0.0;
         for (std::size_t i = 0; i < count; ++i) {
             const double v = e.raw(i, 0);
-            if (v < 0.0) issues.error(check.path, "keyframe time " + std::to_string(i) + " is negative: " + format_number(v));
-            else if (i > 0 && v <= last)
-                issues.error(check.path, "keyframe time " + std::to_string(i) + " (" + format_number(v) +
-                                             ") is not greater than the previous one (" + format_number(last) + ")");
+            if (v < 0.0) {
+                issues.error(check.path,
+                             [&] { return "keyframe time " + std::to_string(i) + " is negative: " + format_number(v); });
+            } else if (i > 0 && v <= last) {
+                issues.error(check.path, [&] {
+                    return "keyframe time " + std::to_string(i) + " (" + format_number(v) +
+                           ") is not greater than the previous one (" + format_number(last) + ")";
+                });
+            }
             last = v;
         }
         break;
@@ -268,8 +277,10 @@ void check_rule(Context& ctx, const DataCheck& check, const AccessorInfo& a, con
             for (int c = 0; c < 4; ++c) len += e.value(i, c) * e.value(i, c);
             len = std::sqrt(len);
             if (!(std::abs(len - 1.0) <= kUnitLengthVec4))
-                issues.error(check.path, "rotation keyframe value " + std::to_string(i) + " is not a unit quaternion (length " +
-                                             format_number(len) + ")");
+                issues.error(check.path, [&] {
+                    return "rotation keyframe value " + std::to_string(i) + " is not a unit quaternion (length " +
+                           format_number(len) + ")";
+                });
         }
         break;
     }
@@ -279,8 +290,8 @@ void check_rule(Context& ctx, const DataCheck& check, const AccessorInfo& a, con
             for (int c : {3, 7, 11, 15}) {
                 const double v = e.raw(i, c);
                 if (std::abs(v - (c == 15 ? 1.0 : 0.0)) > 1e-5)
-                    issues.error(check.path, "matrix " + std::to_string(i) + " component " + std::to_string(c) +
-                                                 " is " + format_number(v) + "; the last row must be (0, 0, 0, 1)");
+                    issues.error(check.path, [&] { return "matrix " + std::to_string(i) + " component " + std::to_string(c) +
+                                                 " is " + format_number(v) + "; the last row must be (0, 0, 0, 1)"; });
             }
         break;
     }
@@ -324,6 +335,11 @@ void check_influences(Context& ctx) {
         const std::string ap = child_path(p.path, "attributes");
         const std::int64_t max_joint = lim->second.first - 1;
         Limited issues{ctx.report};
+        std::vector<std::string> joint_paths, weight_paths;
+        for (std::size_t s = 0; s < joints.size(); ++s) {
+            joint_paths.push_back(child_path(ap, "JOINTS_" + std::to_string(s)));
+            weight_paths.push_back(child_path(ap, "WEIGHTS_" + std::to_string(s)));
+        }
         std::set<double> used;
         for (std::size_t v = 0; v < std::size_t(p.vertex_count); ++v) {
             used.clear();
@@ -332,25 +348,31 @@ void check_influences(Context& ctx) {
                 for (int c = 0; c < 4; ++c) {
                     const double j = joints[s].raw(v, c);
                     const double w = weights[s].value(v, c);
-                    const std::string jp = child_path(ap, "JOINTS_" + std::to_string(s));
-                    const std::string wp = child_path(ap, "WEIGHTS_" + std::to_string(s));
+                    const std::string& jp = joint_paths[s];
+                    const std::string& wp = weight_paths[s];
                     if (j > double(max_joint)) {
-                        issues.error(jp, "vertex " + std::to_string(v) + " uses joint " + format_number(j) +
+                        issues.error(jp, [&] { return "vertex " + std::to_string(v) + " uses joint " + format_number(j) +
                                              ", but skin " + std::to_string(lim->second.second) + " has only " +
-                                             std::to_string(max_joint + 1) + " joints");
+                                             std::to_string(max_joint + 1) + " joints"; });
                         continue;
                     }
                     if (w == 0.0) continue;
                     const bool unique = used.insert(j).second;
                     if (!unique)
-                        issues.error(jp, "vertex " + std::to_string(v) + " uses joint " + format_number(j) + " twice");
-                    if (w < 0.0) issues.error(wp, "vertex " + std::to_string(v) + " has negative weight " + format_number(w));
-                    else if (unique) sum = float(sum + float(w));
+                        issues.error(jp, [&] {
+                            return "vertex " + std::to_string(v) + " uses joint " + format_number(j) + " twice";
+                        });
+                    if (w < 0.0)
+                        issues.error(wp, [&] {
+                            return "vertex " + std::to_string(v) + " has negative weight " + format_number(w);
+                        });
+                    else if (unique)
+                        sum = float(sum + float(w));
                 }
             const double threshold = kUnitSumStep * double(((used.size() + 1) >> 1) - (used.empty() ? 0 : 1));
             if (!used.empty() && std::abs(double(sum) - 1.0) > threshold + 1e-7)
-                issues.error(child_path(ap, "WEIGHTS_0"), "weights of vertex " + std::to_string(v) +
-                                                               " sum to " + format_number(sum) + ", not 1");
+                issues.error(child_path(ap, "WEIGHTS_0"), [&] { return "weights of vertex " + std::to_string(v) +
+                                                               " sum to " + format_number(sum) + ", not 1"; });
         }
     }
 }

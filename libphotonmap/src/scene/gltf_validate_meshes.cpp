@@ -69,7 +69,8 @@ std::vector<Format> allowed_formats(const std::string& base, bool target, bool q
     if (!target) {
         if (base == "POSITION") {
             f.push_back({3, kFloat, false});
-            if (quantized) ints(3, {kByte, kUnsignedByte, kShort, kUnsignedShort}, false), ints(3, {kByte, kUnsignedByte, kShort, kUnsignedShort}, true);
+            if (quantized)
+                for (bool norm : {false, true}) ints(3, {kByte, kUnsignedByte, kShort, kUnsignedShort}, norm);
         } else if (base == "NORMAL") {
             f.push_back({3, kFloat, false});
             if (quantized) ints(3, {kByte, kShort}, true);
@@ -247,6 +248,12 @@ void check_variants(Context& ctx, const ObjectReader& p) {
     }
 }
 
+// by_set[set] = accessor, growing the list (missing sets stay -1).
+void set_at(std::vector<std::int64_t>& by_set, int set, std::int64_t accessor) {
+    if (by_set.size() <= std::size_t(set)) by_set.resize(std::size_t(set) + 1, -1);
+    by_set[std::size_t(set)] = accessor;
+}
+
 std::int64_t check_primitive(Context& ctx, std::size_t mesh, std::size_t index, const Json& obj,
                              const std::string& path) {
     ObjectReader p(ctx, obj, path);
@@ -288,9 +295,9 @@ std::int64_t check_primitive(Context& ctx, std::size_t mesh, std::size_t index, 
             if (name == "POSITION") info.position = *acc;
             else if (name == "NORMAL") info.normal = *acc;
             else if (name == "TANGENT") info.tangent = *acc;
-            else if (s.base == "JOINTS" && s.set >= 0) info.joints.resize(std::max<std::size_t>(info.joints.size(), s.set + 1), -1), info.joints[std::size_t(s.set)] = *acc;
-            else if (s.base == "WEIGHTS" && s.set >= 0) info.weights.resize(std::max<std::size_t>(info.weights.size(), s.set + 1), -1), info.weights[std::size_t(s.set)] = *acc;
-            else if (s.base == "COLOR" && s.set >= 0) info.colors.push_back(*acc);
+            else if (s.base == "JOINTS") set_at(info.joints, s.set, *acc);
+            else if (s.base == "WEIGHTS") set_at(info.weights, s.set, *acc);
+            else if (s.base == "COLOR") info.colors.push_back(*acc);
         }
         for (auto& [base, list] : sets) {
             std::sort(list.begin(), list.end());
