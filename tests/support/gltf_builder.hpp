@@ -59,6 +59,9 @@ public:
                                          {"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
     }
 
+    // Any glTF material object, as written (for inputs the helpers above cannot express).
+    int raw_material(nlohmann::json m) { return material(std::move(m)); }
+
     // Triangles in world space; CCW = front.
     void mesh(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices, int material,
               const std::vector<glm::vec3>& normals = {}) {
