@@ -14,6 +14,8 @@ add_executable(stress_tests
   test_degenerate.cpp
   test_photon_map_edges.cpp
   test_photon_map_memory.cpp
+  test_extreme_values.cpp
+  test_light_power.cpp
 )
 target_link_libraries(stress_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(stress_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -29,6 +29,8 @@ AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2
 
 } // namespace
 
+float directional_disk_radius(const Bounds& bounds) { return std::max(0.5f * bounds.diagonal(), 1e-30f) * 1.001f; }
+
 float spot_falloff(const Light& l, float cos_angle) {
     if (cos_angle >= l.cos_inner) return 1.0f;
     if (cos_angle <= l.cos_outer) return 0.0f;
@@ -48,7 +50,7 @@ EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng) 
         }
     }
     case LightType::directional: {
-        const float radius = 0.5f * scene.bounds.diagonal() * 1.001f;
+        const float radius = directional_disk_radius(scene.bounds);
         const Frame3 frame(l.direction);
         const glm::vec2 d = square_to_disk({rng.uniform(), rng.uniform()}) * radius;
         const glm::vec3 origin = scene.bounds.center() - l.direction * (radius * 1.01f) + frame.s * d.x + frame.t * d.y;

@@ -31,6 +31,11 @@ struct DirectSample {
 // u.xy picks the point on an area light (stratify it), u.z the triangle.
 DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm::vec3& p, glm::vec3 u);
 
+// Radius of the disk that directional-light photons leave from: the scene's
+// bounding sphere with a margin. The light's power is its irradiance times
+// this disk's area, so that the photon density equals the irradiance.
+float directional_disk_radius(const Bounds& bounds);
+
 // glTF spot falloff in [0, 1] for the cosine between the axis and a direction.
 float spot_falloff(const Light& light, float cos_angle);
 

@@ -2,6 +2,7 @@
 
 #include "effects_analysis.hpp"
 #include "gltf_loader.hpp"
+#include "light_sampling.hpp"
 #include "../sampling/warps.hpp"
 #include <photonmap/error.hpp>
 
@@ -107,7 +108,7 @@ void finalize_scene(SceneData& d) {
     d.bounds = {lo, hi};
 
     add_area_lights(d);
-    const float radius = std::max(0.5f * d.bounds.diagonal(), 1e-30f);
+    const float disk = directional_disk_radius(d.bounds); // where directional photons leave from
     for (std::size_t i = 0; i < d.lights.size(); ++i) {
         Light& l = d.lights[i];
         switch (l.type) {
@@ -116,7 +117,7 @@ void finalize_scene(SceneData& d) {
             // Integral of the glTF smooth falloff over the cone, exactly.
             l.power = 2.0f * kPi * l.intensity * ((l.cos_inner - l.cos_outer) / 3.0f + (1.0f - l.cos_inner));
             break;
-        case LightType::directional: l.power = l.intensity * kPi * radius * radius; break;
+        case LightType::directional: l.power = l.intensity * kPi * disk * disk; break;
         case LightType::area: {
             const float sides = d.materials[d.meshes[l.mesh].material].double_sided ? 2.0f : 1.0f;
             l.power = l.intensity * kPi * l.area * sides;
