@@ -181,11 +181,13 @@ void check_animation(Context& ctx, const Json& obj, const std::string& path) {
             continue;
         }
         if (in && (pname != "weights" || morph_targets > 0)) {
+            // Counts are at most 2^53 (size_range), morph targets far fewer: no overflow.
             const std::int64_t per_key = pname == "weights" ? morph_targets : 1;
-            const std::int64_t expected = in->count * per_key * (s.interpolation == "CUBICSPLINE" ? 3 : 1);
-            if (out->count != expected)
-                ctx.report.error(sp, "animation output accessor should have " + std::to_string(expected) +
-                                         " elements, found " + std::to_string(out->count));
+            const __int128 expected = __int128(in->count) * per_key * (s.interpolation == "CUBICSPLINE" ? 3 : 1);
+            if (__int128(out->count) != expected)
+                ctx.report.error(sp, "animation output accessor should have " + std::to_string(std::uint64_t(expected)) +
+                                         " elements (" + std::to_string(in->count) + " keyframes), found " +
+                                         std::to_string(out->count));
         }
         if (pname == "rotation")
             ctx.data_checks.push_back({DataRule::rotation_output, s.output, sp, 0, s.interpolation == "CUBICSPLINE"});

@@ -202,6 +202,12 @@ Forest make_forest(const std::vector<NodeInfo>& nodes, const std::vector<std::in
     return f;
 }
 
+// a + b for non-negative sizes, stopping at 2^62.
+std::int64_t add_capped(std::int64_t a, std::int64_t b) {
+    constexpr std::int64_t cap = std::int64_t(1) << 62;
+    return a >= cap - std::min(b, cap) ? cap : a + b;
+}
+
 // Upper bounds of what the scene builder makes of a mesh, per instance.
 struct MeshSize {
     std::int64_t triangles = 0, vertices = 0;
@@ -213,15 +219,16 @@ std::vector<MeshSize> mesh_sizes(const Context& ctx) {
         return a >= 0 && ctx.accessors[std::size_t(a)].buffer_view < 0 && !ctx.accessors[std::size_t(a)].sparse;
     };
     for (const PrimitiveInfo& p : ctx.primitives) {
-        if (zeros(p.position) || (p.indices >= 0 && ctx.accessors[std::size_t(p.indices)].buffer_view < 0))
+        if (p.position < 0 || zeros(p.position) ||
+            (p.indices >= 0 && ctx.accessors[std::size_t(p.indices)].buffer_view < 0))
             continue; // not rendered (see make_parser_input)
         std::int64_t count = std::max<std::int64_t>(p.vertex_count, 0);
         if (p.indices >= 0 && ctx.accessors[std::size_t(p.indices)].defined)
             count = ctx.accessors[std::size_t(p.indices)].count;
         MeshSize& m = out[p.mesh];
-        if (p.mode == 4) m.triangles += count / 3;
-        else if (p.mode == 5 || p.mode == 6) m.triangles += std::max<std::int64_t>(count - 2, 0);
-        m.vertices += std::max<std::int64_t>(p.vertex_count, 0);
+        if (p.mode == 4) m.triangles = add_capped(m.triangles, count / 3);
+        else if (p.mode == 5 || p.mode == 6) m.triangles = add_capped(m.triangles, std::max<std::int64_t>(count - 2, 0));
+        m.vertices = add_capped(m.vertices, std::max<std::int64_t>(p.vertex_count, 0));
     }
     return out;
 }
@@ -337,8 +344,8 @@ void check_nodes_and_scenes(Context& ctx) {
         if (seen[n]) continue;
         seen[n] = 1;
         if (nodes[n].mesh >= 0) {
-            total.triangles += sizes[std::size_t(nodes[n].mesh)].triangles;
-            total.vertices += sizes[std::size_t(nodes[n].mesh)].vertices;
+            total.triangles = add_capped(total.triangles, sizes[std::size_t(nodes[n].mesh)].triangles);
+            total.vertices = add_capped(total.vertices, sizes[std::size_t(nodes[n].mesh)].vertices);
         }
         for (std::int64_t c : nodes[n].children) stack.push_back(c);
     }

@@ -105,7 +105,7 @@ void check_sparse(Context& ctx, AccessorInfo& a, const ObjectReader& r) {
     s.known_members({"count", "indices", "values"});
     s.extensions(Kind::other);
     SparseInfo info;
-    const auto count = s.integer("count", true, at_least(1));
+    const auto count = s.integer("count", true, size_range(1));
     bool ok = count.has_value();
     if (count) {
         info.count = *count;
@@ -122,7 +122,7 @@ void check_sparse(Context& ctx, AccessorInfo& a, const ObjectReader& r) {
         ir.known_members({"bufferView", "byteOffset", "componentType"});
         ir.extensions(Kind::other);
         const auto view = ir.index("bufferView", "bufferViews", true);
-        const auto offset = ir.integer("byteOffset", false, at_least(0));
+        const auto offset = ir.integer("byteOffset", false, size_range(0));
         const auto type = ir.int_enumeration("componentType", true, {kUnsignedByte, kUnsignedShort, kUnsignedInt}, true);
         ok = ok && view && type && (offset || !ir.has("byteOffset"));
         if (view) {
@@ -142,7 +142,7 @@ void check_sparse(Context& ctx, AccessorInfo& a, const ObjectReader& r) {
         vr.known_members({"bufferView", "byteOffset"});
         vr.extensions(Kind::other);
         const auto view = vr.index("bufferView", "bufferViews", true);
-        const auto offset = vr.integer("byteOffset", false, at_least(0));
+        const auto offset = vr.integer("byteOffset", false, size_range(0));
         ok = ok && view && (offset || !vr.has("byteOffset"));
         if (view) {
             info.values_view = *view;
@@ -194,10 +194,10 @@ void check_accessor(Context& ctx, AccessorInfo& a, const Json& obj, const std::s
     const auto component_type =
         r.int_enumeration("componentType", true, {kByte, kUnsignedByte, kShort, kUnsignedShort, kUnsignedInt, kFloat},
                           true);
-    const auto count = r.integer("count", true, at_least(1));
+    const auto count = r.integer("count", true, size_range(1));
     const auto type = r.enumeration("type", true, {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"});
     const auto view = r.index("bufferView", "bufferViews", false);
-    const auto offset = r.integer("byteOffset", false, at_least(0));
+    const auto offset = r.integer("byteOffset", false, size_range(0));
     if (r.has("byteOffset") && !r.has("bufferView"))
         ctx.report.error(r.at("byteOffset"), "byteOffset requires 'bufferView' to be defined");
     a.normalized = r.boolean("normalized").value_or(false);
@@ -379,7 +379,7 @@ void check_buffers(Context& ctx, std::span<const unsigned char> glb_bin, bool ha
         r.extensions(Kind::buffer);
         r.string("name", false);
         BufferInfo& b = ctx.buffers[i];
-        const auto length = r.integer("byteLength", true, at_least(1));
+        const auto length = r.integer("byteLength", true, size_range(1));
         if (!length) continue;
         b.byte_length = *length;
         b.defined = true;
@@ -399,8 +399,8 @@ void check_buffer_views(Context& ctx) {
         r.string("name", false);
         BufferViewInfo& v = ctx.views[i];
         const auto buffer = r.index("buffer", "buffers", true);
-        const auto offset = r.integer("byteOffset", false, at_least(0));
-        const auto length = r.integer("byteLength", true, at_least(1));
+        const auto offset = r.integer("byteOffset", false, size_range(0));
+        const auto length = r.integer("byteLength", true, size_range(1));
         const auto stride = r.integer("byteStride", false, {4, 252, false, false});
         const auto target = r.int_enumeration("target", false, {kArrayBuffer, kElementArrayBuffer}, false);
         if (stride && *stride % 4 != 0) ctx.report.error(r.at("byteStride"), "byteStride " + std::to_string(*stride) +

@@ -18,7 +18,7 @@ std::optional<std::pair<long, long>> parse_version(const std::string& s) {
     static const std::regex pattern("^([0-9]+)\\.([0-9]+)$");
     std::smatch m;
     if (!std::regex_match(s, m, pattern)) return std::nullopt;
-    return std::make_pair(std::atol(m[1].str().c_str()), std::atol(m[2].str().c_str()));
+    return std::make_pair(std::strtol(m[1].str().c_str(), nullptr, 10), std::strtol(m[2].str().c_str(), nullptr, 10));
 }
 
 void check_asset(Context& ctx, const ObjectReader& root) {

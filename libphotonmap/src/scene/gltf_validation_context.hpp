@@ -180,6 +180,10 @@ struct Range {
 inline Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 inline Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
 inline Range unit_interval() { return {0.0, 1.0, false, false}; }
+// Byte offsets, lengths and element counts: no file is larger, and sums of
+// two of them cannot overflow.
+constexpr double kMaxSize = 9007199254740992.0; // 2^53
+inline Range size_range(double lo) { return {lo, kMaxSize, false, false}; }
 
 // Typed access to the members of one JSON object. Type errors, missing
 // required members and out-of-range values are reported at the member path.
