@@ -7,6 +7,7 @@
 #include <photonmap/error.hpp>
 
 #include <algorithm>
+#include <cctype>
 
 namespace pm::detail {
 
@@ -97,7 +98,9 @@ PreparedGltf prepare_gltf(std::span<const unsigned char> bytes, const GltfValida
     // Container and JSON.
     std::span<const unsigned char> text = bytes;
     gltf::GlbChunks chunks;
-    ctx.glb = gltf::looks_like_glb(bytes) || ends_with_glb(source);
+    // GLB by its magic, or by its name unless the bytes are plainly JSON.
+    const auto first = std::find_if(bytes.begin(), bytes.end(), [](unsigned char c) { return !std::isspace(c); });
+    ctx.glb = gltf::looks_like_glb(bytes) || (ends_with_glb(source) && (first == bytes.end() || *first != '{'));
     if (ctx.glb) {
         chunks = gltf::read_glb(bytes, ctx.report);
         text = chunks.json;
