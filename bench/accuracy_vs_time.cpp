@@ -10,6 +10,8 @@
 
 #include <photonmap/photonmap.hpp>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -57,6 +59,14 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
+// Process CPU seconds (all threads): robust to other processes sharing the
+// machine, unlike wall time. On a quiet machine wall ~ cpu / threads.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double phase(const pm::PhaseTimings& t, const std::string& name) {
     for (const auto& [n, s] : t)
         if (n == name) return s;
@@ -91,7 +101,7 @@ int main(int argc, char** argv) try {
     if (header) csv << "scene,config,sweep,value,seed,width,global_photons,caustic_photons,global_k,caustic_k,caustic_radius,"
            "gather_rays,spp,global_stored,caustic_stored,t_load,t_global_trace,t_global_kd,t_irradiance,"
            "t_caustic_trace,t_caustic_kd,t_build,t_camera,t_direct,t_specular,t_caustic,t_indirect,t_photons_view,"
-           "t_render,t_cold_total,bytes_maps,rmse,relmse";
+           "t_render,t_cold_total,cpu_build,cpu_render,bytes_maps,rmse,relmse";
     if (header) {
         for (const auto& [name, r] : regions) csv << ",rmse_" << name;
         csv << "\n";
@@ -108,10 +118,13 @@ int main(int argc, char** argv) try {
             c.render.width = c.render.height = opt.width;
 
             t0 = Clock::now();
+            const double c0 = cpu_seconds();
             const auto maps = pm::PhotonMaps::build(*scene, c.photons, build_opts);
             const double t_build = std::chrono::duration<double>(Clock::now() - t0).count();
+            const double c1 = cpu_seconds();
             // A cached re-render costs exactly the render: the maps are reused as they are.
             const pm::Frame f = pm::render(*scene, *maps, scene->camera(0), c.render, render_opts);
+            const double c2 = cpu_seconds();
             const double t_render = phase(f.timings, "render total");
             const auto& ms = maps->stats();
 
@@ -133,13 +146,13 @@ int main(int argc, char** argv) try {
                 << phase(f.timings, "render: camera rays") << "," << phase(f.timings, "render: direct") << ","
                 << phase(f.timings, "render: specular") << "," << phase(f.timings, "render: caustic") << ","
                 << phase(f.timings, "render: indirect") << "," << phase(f.timings, "render: photons view") << ","
-                << t_render << "," << t_load + t_build + t_render << "," << maps->bytes() << "," << err << ","
+                << t_render << "," << t_load + t_build + t_render << "," << c1 - c0 << "," << c2 - c1 << "," << maps->bytes() << "," << err << ","
                 << rel;
             for (double e : region_err) csv << "," << e;
             csv << "\n" << std::flush;
             mean_rmse[int(ci)] += err / opt.seeds;
-            std::fprintf(stderr, "%-28s seed %d  build %6.2fs  render %6.2fs  rmse %.4f\n", c.name.c_str(), seed,
-                         t_build, t_render, err);
+            std::fprintf(stderr, "%-28s seed %d  build %6.2fs (cpu %6.2f)  render %6.2fs (cpu %6.2f)  rmse %.4f\n",
+                         c.name.c_str(), seed, t_build, c1 - c0, t_render, c2 - c1, err);
         }
     }
     if (opt.smoke && reference) {
