@@ -20,7 +20,7 @@ int RenderQueue::retry_after_locked() const {
 
 void RenderQueue::submit(Job job) {
     std::lock_guard lock(m_mutex);
-    if (m_stopping) throw std::runtime_error("the server is shutting down");
+    if (m_stopping) throw QueueStopped();
     // A free worker takes the job at once: it does not count as waiting.
     const std::size_t idle = m_workers.size() - std::min(m_workers.size(), m_running.size());
     if (m_waiting.size() >= m_max_waiting + idle) throw QueueFull(retry_after_locked());

@@ -27,6 +27,11 @@ public:
     int retry_after_s;
 };
 
+class QueueStopped : public std::runtime_error {
+public:
+    QueueStopped() : std::runtime_error("the server is shutting down") {}
+};
+
 class RenderQueue {
 public:
     struct Job {
@@ -39,7 +44,7 @@ public:
     RenderQueue(const RenderQueue&) = delete;
     RenderQueue& operator=(const RenderQueue&) = delete;
 
-    // Throws QueueFull, or std::runtime_error after shutdown.
+    // Throws QueueFull, or QueueStopped after shutdown.
     void submit(Job job);
     // Cancels running jobs, drops waiting ones and joins the workers.
     void shutdown();

@@ -22,13 +22,10 @@ std::string ms(double seconds) {
     return buf;
 }
 
-AssetsPtr acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s, bool& hit, double& waited_s) {
+// The scene's built assets, waiting up to wait_s for a build; cache errors as API errors.
+MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s) {
     try {
-        const auto wait = std::chrono::milliseconds(std::llround(wait_s * 1000.0));
-        MapCache::Acquired a = ctx.cache.acquire(id, wait);
-        hit = a.hit;
-        waited_s = a.waited_s;
-        return a.assets;
+        return ctx.cache.acquire(id, std::chrono::milliseconds(std::llround(wait_s * 1000.0)));
     } catch (const NotReady& e) {
         const int retry = e.progress >= 0.5 ? 1 : 2;
         char msg[160];
@@ -69,9 +66,8 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     // Validate the camera before anything is built or queued.
     std::optional<pm::Camera> camera = path_camera ? path_camera : check_camera(stored, query.camera);
 
-    bool hit = false;
-    double waited_s = 0.0;
-    AssetsPtr assets = acquire_assets(ctx, stored.id, query.wait_seconds, hit, waited_s);
+    const MapCache::Acquired acquired = acquire_assets(ctx, stored.id, query.wait_seconds);
+    const AssetsPtr& assets = acquired.assets;
 
     auto job = std::make_shared<FrameJob>();
     // A scene camera comes from the loaded scene: exactly what the library
@@ -82,7 +78,7 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
         if (const auto i = matching_camera(own, *camera)) camera = own[*i];
     }
     job->camera = camera ? *camera : assets->scene->camera(std::get<SceneCamera>(query.camera).index);
-    job->assets = std::move(assets);
+    job->assets = assets;
     job->settings = query.render;
     job->layer = query.layer;
     job->format = query.format;
@@ -97,6 +93,8 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
                        "the render queue is full (" + std::to_string(ctx.renders.capacity()) +
                            " waiting); retry after " + std::to_string(e.retry_after_s) + " s",
                        {{"Retry-After", std::to_string(e.retry_after_s)}});
+    } catch (const QueueStopped& e) {
+        throw ApiError(503, "not_ready", e.what(), {{"Retry-After", "1"}});
     }
 
     const auto timeout = std::chrono::duration<double>(ctx.config.request_timeout);
@@ -127,9 +125,9 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     r.body = std::move(frame.bytes);
     std::string timing = "queue;dur=" + ms(frame.queue_s) + ", gather;dur=" + ms(frame.gather_s) +
                          ", encode;dur=" + ms(frame.encode_s);
-    if (!hit) timing = "build;dur=" + ms(waited_s) + ", " + timing;
+    if (!acquired.hit) timing = "build;dur=" + ms(acquired.waited_s) + ", " + timing;
     r.header("Server-Timing", timing);
-    r.header("X-Photonmap-Cache", hit ? "hit" : "miss");
+    r.header("X-Photonmap-Cache", acquired.hit ? "hit" : "miss");
     r.header("X-Photonmap-Scene", stored.id);
     r.header("X-Photonmap-Layers", frame.layers);
     return r;
