@@ -1,6 +1,5 @@
 #include "bench_grid.hpp"
 
-#include <photonmap/quality.hpp>
 
 #include <functional>
 #include <sstream>
@@ -30,21 +29,21 @@ void sweep(std::vector<Config>& out, const std::string& knob, const std::vector<
 
 std::vector<Config> full_grid() {
     std::vector<Config> g;
-    sweep<std::uint64_t>(g, "global_photons", {10'000, 50'000, 200'000, 1'000'000, 2'000'000},
+    sweep<std::uint64_t>(g, "global_photons", {10'000, 50'000, 1'000'000},
                          [](Config& c, std::uint64_t v) { c.photons.global_photons = v; });
-    sweep<std::uint64_t>(g, "caustic_photons", {200'000, 1'000'000, 2'000'000, 5'000'000},
+    sweep<std::uint64_t>(g, "caustic_photons", {200'000, 5'000'000},
                          [](Config& c, std::uint64_t v) { c.photons.caustic_photons = v; });
-    sweep<int>(g, "caustic_k", {16, 64, 256}, [](Config& c, int v) { c.render.caustic_k = v; });
-    sweep<double>(g, "caustic_radius", {0.0075, 0.015, 0.03},
+    sweep<int>(g, "caustic_k", {16, 256}, [](Config& c, int v) { c.render.caustic_k = v; });
+    sweep<double>(g, "caustic_radius", {0.0075, 0.03},
                   [](Config& c, double v) { c.render.caustic_radius = v; });
-    sweep<int>(g, "global_k", {16, 128}, [](Config& c, int v) { c.photons.global_k = v; });
-    sweep<int>(g, "gather_rays", {1, 2, 4, 8, 16}, [](Config& c, int v) { c.render.gather_rays = v; });
-    sweep<int>(g, "spp", {1, 4, 16, 36, 64}, [](Config& c, int v) { c.render.spp = v; });
-    // The joint ladder: photons, samples and gather rays grow together.
+    sweep<int>(g, "gather_rays", {1, 2, 8}, [](Config& c, int v) { c.render.gather_rays = v; });
+    sweep<int>(g, "spp", {1, 4, 36}, [](Config& c, int v) { c.render.spp = v; });
+    // The joint ladder: photons, samples and gather rays grow together. Rungs
+    // 2, 4 and 6 are the presets preview, default and final.
     struct Rung { std::uint64_t g, c; int spp, gather; };
     const Rung ladder[] = {{20'000, 100'000, 1, 1},     {50'000, 300'000, 4, 1},   {50'000, 500'000, 4, 2},
                            {100'000, 1'000'000, 9, 2},  {200'000, 2'000'000, 16, 4}, {300'000, 3'000'000, 25, 4},
-                           {500'000, 5'000'000, 36, 8}, {1'000'000, 8'000'000, 64, 8}};
+                           {500'000, 5'000'000, 36, 8}};
     int i = 0;
     for (const Rung& r : ladder) {
         Config c{label("ladder", i), "ladder", double(i), {}, {}};
@@ -54,11 +53,6 @@ std::vector<Config> full_grid() {
         c.render.gather_rays = r.gather;
         g.push_back(c);
         ++i;
-    }
-    for (const std::string& q : quality_names()) {
-        Config c{"quality=" + q, "quality", double(g.size()), {}, {}};
-        apply_quality(q, c.photons, c.render);
-        g.push_back(c);
     }
     return g;
 }

@@ -22,6 +22,8 @@ PEERS = {
 
 
 THREADS = 2
+# The quality presets are these ladder rungs (libphotonmap/src/settings/quality.cpp).
+PRESETS = {"preview": "ladder=2", "default": "ladder=4", "final": "ladder=6"}
 
 
 def load(path):
@@ -110,7 +112,10 @@ def main(out_dir):
         (axes[0], "caustic_photons", "caustic_photons", "rmse_caustic", "caustic region vs caustic photons"),
         (axes[1], "global_photons", "global_photons", None, "indirect: walls vs global photons"),
     ):
-        rs_list = sorted((rs for rs in groups.values() if rs[0]["sweep"] == sweep), key=lambda rs: rs[0][key])
+        rs_list = [rs for rs in groups.values() if rs[0]["sweep"] == sweep]
+        if "ladder=4" in groups:  # the default settings: the sweeps' centre point
+            rs_list.append(groups["ladder=4"])
+        rs_list.sort(key=lambda rs: rs[0][key])
         xs = [rs[0][key] for rs in rs_list]
         if region:
             ax.errorbar(xs, [mean(rs, region) for rs in rs_list], yerr=[spread(rs, region) for rs in rs_list],
@@ -132,7 +137,7 @@ def main(out_dir):
     # 3. time by phase, stacked, for the ladder and the presets
     phases = ["t_load", "t_global_trace", "t_global_kd", "t_irradiance", "t_caustic_trace", "t_caustic_kd",
               "t_camera", "t_direct", "t_specular", "t_caustic", "t_indirect", "t_photons_view"]
-    names = [n for n, rs in groups.items() if rs[0]["sweep"] in ("ladder", "quality")]
+    names = [n for n, rs in groups.items() if rs[0]["sweep"] == "ladder"]
     fig, ax = plt.subplots(figsize=(10, 5))
     bottom = [0.0] * len(names)
     for ph in phases:
@@ -153,11 +158,12 @@ def main(out_dir):
             rs = groups[n]
             f.write(f"| {n} | {t:.1f} | {mean(rs, 't_render'):.1f} | {e:.4f} ± {spread(rs, 'rmse'):.4f} | "
                     f"{mean(rs, 'rmse_caustic'):.3f} |\n")
-        f.write("\n| preset | cold s | cached s | RMSE |\n|---|---|---|---|\n")
-        for n, rs in groups.items():
-            if rs[0]["sweep"] == "quality":
-                f.write(f"| {n} | {mean(rs, 't_cold_total'):.1f} | {mean(rs, 't_render'):.1f} | "
-                        f"{mean(rs, 'rmse'):.4f} |\n")
+        f.write("\n| preset | cold s | cached s | RMSE (mean ± sd) | seeds |\n|---|---|---|---|---|\n")
+        for preset, rung in PRESETS.items():
+            rs = groups.get(rung)
+            if rs:
+                f.write(f"| {preset} | {mean(rs, 't_cold_total'):.1f} | {mean(rs, 't_render'):.1f} | "
+                        f"{mean(rs, 'rmse'):.4f} ± {spread(rs, 'rmse'):.4f} | {len(rs)} |\n")
     eff = out / "cornell-empty-effects.csv"
     if eff.exists():
         eg = by_config(load(eff))
