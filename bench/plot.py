@@ -170,9 +170,22 @@ def main(out_dir):
         with open(out / "pareto.md", "a") as f:
             f.write("\n| cornell-empty | build s | render s | total s |\n|---|---|---|---|\n")
             for n, rs in eg.items():
-                f.write(f"| {n} | {mean(rs, 't_build'):.2f} | {mean(rs, 't_render'):.2f} | "
+                f.write(f"| {n} | {mean(rs, 'cpu_build') / THREADS:.2f} | {mean(rs, 't_render'):.2f} | "
                         f"{mean(rs, 't_cold_total'):.2f} |\n")
+    # One-knob sweeps around the defaults (ladder=4)
+    with open(out / "sweeps.md", "w") as f:
+        f.write("| knob = value | cold s | RMSE | caustic RMSE | back wall RMSE | floor RMSE |\n"
+                "|---|---|---|---|---|---|\n")
+        d = groups.get("ladder=4")
+        rows_out = [("defaults (ladder=4)", d)] if d else []
+        rows_out += sorted(((n, rs) for n, rs in groups.items() if rs[0]["sweep"] not in ("ladder", "quality")),
+                           key=lambda x: (x[1][0]["sweep"], x[1][0]["value"]))
+        for n, rs in rows_out:
+            f.write(f"| {n} | {mean(rs, 't_cold_total'):.1f} | {mean(rs, 'rmse'):.4f} | "
+                    f"{mean(rs, 'rmse_caustic'):.3f} | {mean(rs, 'rmse_back_wall'):.4f} | "
+                    f"{mean(rs, 'rmse_floor_front'):.4f} |\n")
     print((out / "pareto.md").read_text())
+    print((out / "sweeps.md").read_text())
 
 
 if __name__ == "__main__":
