@@ -151,6 +151,32 @@ def main(out_dir):
     fig.tight_layout()
     fig.savefig(out / "phase_breakdown.png", dpi=110)
 
+    # A second scene of our own (spot + point light, glossy GGX metal, thin glass),
+    # against a long photonmap render of itself: a self-convergence curve.
+    sg = out / "spot-glossy.csv"
+    if sg.exists():
+        sgg = by_config(load(sg))
+        pts = sorted((mean(rs, "t_cold_total"), mean(rs, "rmse"), n) for n, rs in sgg.items())
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="spot-glossy, ladder (256x256)")
+        cg = sorted((mean(rs, "t_cold_total") / 4, mean(rs, "rmse"), n) for n, rs in groups.items()
+                    if rs[0]["sweep"] == "ladder")
+        ax.plot([p[0] for p in cg], [p[1] for p in cg], "s--", alpha=0.6,
+                label="cornell-glass, ladder (512x512, time / 4)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("time on 2 cores, s")
+        ax.set_ylabel("RMSE")
+        ax.set_title("spot-glossy vs a long self-render (self-convergence)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / "spot_glossy_error_vs_time.png", dpi=110)
+        with open(out / "spot-glossy.md", "w") as f:
+            f.write("| rung | time s | RMSE vs self-reference |\n|---|---|---|\n")
+            for t, e, n in pts:
+                f.write(f"| {n} | {t:.2f} | {e:.4f} |\n")
+
     # Summary table
     with open(out / "pareto.md", "w") as f:
         f.write("| config | cold s | cached re-render s | RMSE (mean ± sd) | caustic RMSE |\n|---|---|---|---|---|\n")
