@@ -23,7 +23,8 @@ target_compile_definitions(stress_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_
 include(GoogleTest)
 # Tests are listed at configure time (gtest_add_tests scans the TEST macros) so
 # that a list-valued LABELS can be set, which gtest_discover_tests cannot do.
-# TIMEOUT turns a hang into a failure; every case also asserts its own time bound.
+# TIMEOUT turns a hang into a failure; the heavier cases also assert their own
+# time bound (pm::stress::Stopwatch).
 gtest_add_tests(TARGET stress_tests TEST_LIST stress_cases)
 foreach(name IN LISTS stress_cases)
   if(name MATCHES "Slow\\.")
@@ -32,3 +33,10 @@ foreach(name IN LISTS stress_cases)
     set_tests_properties(${name} PROPERTIES LABELS stress TIMEOUT 120)
   endif()
 endforeach()
+
+# The library and stress suites under ASan/UBSan, in their own build (slow to
+# build: label sanitize). Not registered inside that sanitized build itself.
+if(NOT PHOTONMAP_SANITIZE)
+  add_test(NAME sanitize COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized.sh)
+  set_tests_properties(sanitize PROPERTIES LABELS sanitize TIMEOUT 3600)
+endif()
