@@ -3,7 +3,12 @@
 find_package(GTest REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
-set(PHOTONMAP_SHARED_DIR "/work/shared" CACHE PATH
+# The project's ../shared (where the corpora live beside a checkout), else /work/shared.
+set(_shared_default "${PROJECT_SOURCE_DIR}/../shared")
+if(NOT EXISTS "${_shared_default}/external")
+  set(_shared_default "/work/shared")
+endif()
+set(PHOTONMAP_SHARED_DIR "${_shared_default}" CACHE PATH
     "Folder with external/gltf-validator, external/gltf-sample-assets, external/cornellbox-vinc3r and scenes/")
 
 add_executable(validation_tests
