@@ -63,15 +63,7 @@ glm::vec3 Integrator::direct_irradiance(const Surface& s, int area_samples, Rng&
             const float cos_s = glm::dot(ds.wi, ns);
             if (cos_g <= 0.0f || cos_s <= 0.0f) continue;
             if (!(ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f)) continue;
-            // Aim from the offset origin at the light sample itself: measured from s.p, the
-            // offset would carry the ray past a nearby area light's sample into its emitter.
-            if (std::isfinite(ds.distance)) {
-                const glm::vec3 to_light = s.p + ds.wi * ds.distance - origin;
-                const float len = glm::length(to_light);
-                if (!(len > 0.0f) || m_scene.bvh->occluded(origin, to_light / len, len * (1.0f - 1e-4f))) continue;
-            } else if (m_scene.bvh->occluded(origin, ds.wi, INFINITY)) {
-                continue;
-            }
+            if (!light_visible(m_scene, s.p, origin, ds)) continue;
             sum += ds.irradiance * cos_s;
         }
         e += sum / float(n);

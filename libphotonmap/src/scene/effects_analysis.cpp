@@ -22,8 +22,7 @@ bool light_reaches_point(const SceneData& scene, std::size_t li, const glm::vec3
         if (!(s.irradiance.x + s.irradiance.y + s.irradiance.z > 0.0f)) continue;
         const glm::vec3 side = glm::dot(s.wi, n) >= 0.0f ? n : -n;
         const glm::vec3 origin = offset_ray_origin(p, side);
-        const float tmax = std::isfinite(s.distance) ? s.distance * (1.0f - 1e-4f) : INFINITY;
-        if (!scene.bvh->occluded(origin, s.wi, tmax)) return true;
+        if (light_visible(scene, p, origin, s)) return true;
     }
     return false;
 }

@@ -31,6 +31,13 @@ AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2
 
 float directional_disk_radius(const Bounds& bounds) { return std::max(0.5f * bounds.diagonal(), 1e-30f) * 1.001f; }
 
+bool light_visible(const SceneData& scene, const glm::vec3& p, const glm::vec3& origin, const DirectSample& s) {
+    if (!std::isfinite(s.distance)) return !scene.bvh->occluded(origin, s.wi, INFINITY);
+    const glm::vec3 to_light = p + s.wi * s.distance - origin;
+    const float len = glm::length(to_light);
+    return len > 0.0f && !scene.bvh->occluded(origin, to_light / len, len * (1.0f - 1e-4f));
+}
+
 float spot_falloff(const Light& l, float cos_angle) {
     if (cos_angle >= l.cos_inner) return 1.0f;
     if (cos_angle <= l.cos_outer) return 0.0f;

@@ -36,6 +36,11 @@ DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm:
 // this disk's area, so that the photon density equals the irradiance.
 float directional_disk_radius(const Bounds& bounds);
 
+// Shadow ray from `origin` (p pushed off its surface) to the light sample: aimed
+// at the sample itself, since measured from p the offset would carry the ray
+// past a nearby area light's sample into its emitter.
+bool light_visible(const SceneData& scene, const glm::vec3& p, const glm::vec3& origin, const DirectSample& sample);
+
 // glTF spot falloff in [0, 1] for the cosine between the axis and a direction.
 float spot_falloff(const Light& light, float cos_angle);
 
