@@ -52,12 +52,12 @@ glm::vec3 Integrator::direct_irradiance(const Surface& s, int area_samples, Rng&
     for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
-        const int grid = std::max(1, int(std::sqrt(float(n))));
         glm::vec3 sum(0.0f);
         for (int i = 0; i < n; ++i) {
             // Stratified over the light where the count is a square.
             glm::vec3 u(rng.uniform(), rng.uniform(), rng.uniform());
-            if (grid * grid == n) u = {(float(i % grid) + u.x) / float(grid), (float(i / grid) + u.y) / float(grid), u.z};
+            const glm::vec2 uv = stratify(i, n, {u.x, u.y});
+            u = {uv.x, uv.y, u.z};
             const DirectSample ds = sample_direct(m_scene, li, s.p, u);
             const float cos_g = glm::dot(ds.wi, ng);
             const float cos_s = glm::dot(ds.wi, ns);
@@ -110,10 +110,9 @@ std::optional<Integrator::DiffuseEnd> Integrator::follow_to_diffuse(Ray ray, Rng
 glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) const {
     if (!m_plan.indirect || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
     glm::vec3 sum(0.0f);
-    const int grid = std::max(1, int(std::sqrt(float(rays))));
     for (int i = 0; i < rays; ++i) {
         glm::vec2 u(rng.uniform(), rng.uniform());
-        if (grid * grid == rays) u = {(float(i % grid) + u.x) / float(grid), (float(i / grid) + u.y) / float(grid)};
+        u = stratify(i, rays, u);
         const glm::vec3 dir = sample_diffuse(s, u);
         const auto end = follow_to_diffuse(spawn(s, dir), rng);
         if (!end) continue;

@@ -2,6 +2,7 @@
 
 #include "camera_rays.hpp"
 #include "integrator.hpp"
+#include "../sampling/warps.hpp"
 #include "../core/progress_reporter.hpp"
 #include "../core/thread_arena.hpp"
 #include <photonmap/error.hpp>
@@ -64,8 +65,6 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     enable(Layer::photons, plan.photons);
 
     const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-    const int grid = int(std::sqrt(float(spp)));
-    const bool stratified = grid * grid == spp;
     detail::ProgressReporter reporter(options.progress, options.cancel, "render", std::uint64_t(tiles_x) * tiles_y);
     oneapi::tbb::enumerable_thread_specific<detail::ComponentClock> clocks;
     std::atomic<std::uint64_t> non_finite{0};
@@ -82,12 +81,9 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                     detail::LayerSample acc;
                     for (int s = 0; s < spp; ++s) {
                         detail::Rng rng(settings.seed, detail::RngDomain::pixels, pixel * std::uint64_t(spp) + s);
-                        float jx = rng.uniform(), jy = rng.uniform();
-                        if (stratified) {
-                            jx = (float(s % grid) + jx) / float(grid);
-                            jy = (float(s / grid) + jy) / float(grid);
-                        }
-                        const detail::LayerSample ls = integrator.sample(cameras.ray(x + jx, y + jy), rng, clock);
+                        const float jx = rng.uniform(), jy = rng.uniform();
+                        const glm::vec2 j = detail::stratify(s, spp, {jx, jy});
+                        const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
                         const glm::vec3 sum = ls.emitted + ls.direct + ls.specular + ls.caustic + ls.indirect;
                         // Last line of defence: a non-finite sample is dropped and counted, never written.
                         if (!finite(sum) || !finite(ls.photons)) {

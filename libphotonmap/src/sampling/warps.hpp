@@ -64,6 +64,14 @@ inline glm::vec2 square_to_triangle(glm::vec2 u) {
     return {1.0f - su, u.y * su};
 }
 
+// Sample i of n: when n is a square, u is moved into cell i of an n-cell grid
+// over the unit square (stratified jitter); otherwise u is returned as is.
+inline glm::vec2 stratify(int i, int n, glm::vec2 u) {
+    const int grid = std::max(1, int(std::sqrt(float(n))));
+    if (grid * grid != n) return u;
+    return {(float(i % grid) + u.x) / float(grid), (float(i / grid) + u.y) / float(grid)};
+}
+
 // Orthonormal basis around a unit normal (Duff et al. 2017, branchless).
 struct Frame3 {
     glm::vec3 s, t, n;
