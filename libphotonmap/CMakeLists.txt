@@ -69,6 +69,8 @@ target_link_libraries(photonmap_internal INTERFACE photonmap TBB::tbb)
 add_executable(photonmap_cli cli/main.cpp cli/arguments.cpp cli/progress_bar.cpp)
 set_target_properties(photonmap_cli PROPERTIES OUTPUT_NAME photonmap)
 target_link_libraries(photonmap_cli PRIVATE photonmap)
+# The installed CLI finds libphotonmap.so in <prefix>/lib without LD_LIBRARY_PATH.
+set_target_properties(photonmap_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Install: library, headers, CLI and a CMake package for find_package(photonmap).
 include(CMakePackageConfigHelpers)

@@ -36,10 +36,16 @@ target_link_libraries(photonmapd_core
 target_compile_options(photonmapd_core PRIVATE -Wall -Wextra)
 
 # The one translation unit that includes httplib.h is http_server.cpp.
-add_executable(photonmapd src/main.cpp src/http_server.cpp)
+add_executable(photonmapd src/main.cpp src/http_server.cpp src/web_dir.cpp)
 target_link_libraries(photonmapd PRIVATE photonmapd_core PkgConfig::HTTPLIB)
 target_compile_options(photonmapd PRIVATE -Wall -Wextra)
+# The viewer: installed under share/, found relative to the binary (web_dir.cpp);
+# the source tree's copy serves a build-tree photonmapd.
 target_compile_definitions(photonmapd PRIVATE
-  PHOTONMAP_DEFAULT_WEB_DIR="${PROJECT_SOURCE_DIR}/clients/web")
+  PHOTONMAP_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/clients/web"
+  PHOTONMAP_INSTALL_WEB_DIR="${CMAKE_INSTALL_DATADIR}/photonmap/web")
+# Installed programs find libphotonmap.so in <prefix>/lib without LD_LIBRARY_PATH.
+set_target_properties(photonmapd PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 install(TARGETS photonmapd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/clients/web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/photonmap/web)

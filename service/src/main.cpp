@@ -11,6 +11,7 @@
 #include "scene_builder.hpp"
 #include "scene_store.hpp"
 #include "service_config.hpp"
+#include "web_dir.hpp"
 
 #include <photonmap/version.hpp>
 
@@ -125,7 +126,7 @@ int run(pmd::ServiceConfig config) {
 
 int main(int argc, char** argv) {
     pmd::ServiceConfig config;
-    if (std::filesystem::is_directory(PHOTONMAP_DEFAULT_WEB_DIR)) config.web_dir = PHOTONMAP_DEFAULT_WEB_DIR;
+    config.web_dir = pmd::default_web_dir();
     try {
         if (!pmd::parse_command_line(argc, argv, config)) return 0;
     } catch (const pmd::UsageError& e) {

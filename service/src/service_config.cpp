@@ -52,7 +52,8 @@ std::string usage_text() {
   --host ADDR              address to listen on (default 127.0.0.1)
   --port N                 port (default 8080; 0 = any free port, printed on stdout)
   --data-dir DIR           where uploaded scenes persist (default ./photonmapd-data)
-  --web-dir DIR            static files served at / (default: clients/web of the source tree, if present)
+  --web-dir DIR            static files served at / (default: <prefix>/share/photonmap/web
+                           beside the binary, else clients/web of the source tree)
   --no-web                 serve no static files
   --cache-bytes N          byte budget for built scenes in memory, e.g. 2G (default 2G)
   --render-threads N       frames rendered at once (default 2)

@@ -102,3 +102,43 @@ def test_example_builds_against_install_and_renders(installed_prefix, scene_path
     bad = subprocess.run([str(exe), str(tmp_path / "missing.gltf"), str(tmp_path / "x.png")],
                          capture_output=True, text=True, env=env, timeout=60)
     assert bad.returncode == 1 and "error:" in bad.stderr
+
+
+def clean_env() -> dict:
+    """The environment without LD_LIBRARY_PATH: installed programs must find
+    libphotonmap.so through their RPATH ($ORIGIN/../lib)."""
+    env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
+    return env
+
+
+def test_installed_cli_starts_without_ld_library_path(installed_prefix, scene_path, tmp_path):
+    exe = installed_prefix / "bin" / "photonmap"
+    r = run([str(exe), "--version"], env=clean_env())
+    assert r.stdout.startswith("photonmap "), r.stdout
+    out = tmp_path / "tiny.exr"
+    run([str(exe), "render", str(scene_path), "--out", str(out), "--no-png", "--width", "16", "--height", "16",
+         "--spp", "1", "--global-photons", "2000", "--caustic-photons", "2000", "--quiet"], env=clean_env())
+    assert out.stat().st_size > 0
+
+
+def test_installed_photonmapd_serves_the_installed_viewer(installed_prefix, tmp_path):
+    from conftest import Photonmapd
+    import urllib.request
+    exe = installed_prefix / "bin" / "photonmapd"
+    r = run([str(exe), "--version"], env=clean_env())
+    assert r.stdout.startswith("photonmapd "), r.stdout
+    web = installed_prefix / "share" / "photonmap" / "web"
+    assert (web / "index.html").is_file() and (web / "app.js").is_file()
+    # Mark the installed copy so the page served must be it, not the source tree's.
+    (web / "index.html").write_text((web / "index.html").read_text() + "<!-- installed-copy -->\n")
+    saved = os.environ.pop("LD_LIBRARY_PATH", None)
+    try:
+        srv = Photonmapd(exe, tmp_path / "data").start()
+    finally:
+        if saved is not None:
+            os.environ["LD_LIBRARY_PATH"] = saved
+    try:
+        with urllib.request.urlopen(srv.url + "/", timeout=10) as resp:
+            assert "installed-copy" in resp.read().decode()
+    finally:
+        srv.stop()
