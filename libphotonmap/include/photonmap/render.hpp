@@ -6,21 +6,36 @@
 #include <photonmap/progress.hpp>
 #include <photonmap/settings.hpp>
 
+#include <optional>
+
 namespace pm {
 
 class Scene;
 class PhotonMaps;
 
+// A rectangle of the frame's pixels: columns [x0, x1), rows [y0, y1), row 0
+// at the top. Every pixel draws from the same per-pixel sample streams as in
+// the whole frame, so a region is bit-identical to those pixels of it (tiles
+// of one big frame can be rendered anywhere and assembled).
+struct PixelRegion {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
 struct RenderOptions {
     ProgressCallback progress;
     const CancelToken* cancel = nullptr;
     ThreadSettings threads;
+    // Only these pixels of the settings.width x settings.height frame; the
+    // Frame is then region-sized. Unset: the whole frame.
+    std::optional<PixelRegion> region;
 };
 
 // L = emitted + I1 direct + I2 specular/glossy + I3 caustics + I4 indirect
 // (final gather); plus the `photons` view of the global map. Layers the
 // scene does not call for are absent from the frame.
-// Throws SettingsError, Cancelled.
+// Throws SettingsError (also for a region outside the frame), Cancelled.
 Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera,
              const RenderSettings& settings, const RenderOptions& options = {});
 

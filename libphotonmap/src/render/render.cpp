@@ -36,6 +36,17 @@ detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps) {
     return p;
 }
 
+PixelRegion checked_region(const RenderSettings& settings, const RenderOptions& options) {
+    if (!options.region) return {0, 0, settings.width, settings.height};
+    const PixelRegion r = *options.region;
+    if (r.x0 < 0 || r.y0 < 0 || r.x1 > settings.width || r.y1 > settings.height || r.x0 >= r.x1 || r.y0 >= r.y1)
+        throw SettingsError("region: " + std::to_string(r.x0) + "," + std::to_string(r.y0) + "," +
+                            std::to_string(r.x1) + "," + std::to_string(r.y1) +
+                            " is not a non-empty rectangle inside the " + std::to_string(settings.width) + "x" +
+                            std::to_string(settings.height) + " frame");
+    return r;
+}
+
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 } // namespace
@@ -48,13 +59,17 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     const detail::RenderPlan plan = make_plan(scene, maps);
     const detail::Integrator integrator(scene.data(), maps.data(), settings, plan);
     const detail::CameraRays cameras(camera, settings.width, settings.height);
-    const int w = settings.width, h = settings.height, spp = settings.spp;
+    const int w = settings.width, spp = settings.spp;
+    // Pixels keep their whole-frame coordinates (camera ray, sample streams);
+    // only where they are written depends on the region.
+    const PixelRegion region = checked_region(settings, options);
+    const int rw = region.width(), rh = region.height();
 
     Frame frame;
-    frame.width = w;
-    frame.height = h;
+    frame.width = rw;
+    frame.height = rh;
     auto enable = [&](Layer l, bool on) {
-        if (on) frame.layers[std::size_t(l)].emplace(w, h);
+        if (on) frame.layers[std::size_t(l)].emplace(rw, rh);
     };
     enable(Layer::combined, true);
     enable(Layer::direct, plan.direct);
@@ -64,7 +79,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     enable(Layer::emitted, plan.emitted);
     enable(Layer::photons, plan.photons);
 
-    const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+    const int tiles_x = (rw + kTile - 1) / kTile, tiles_y = (rh + kTile - 1) / kTile;
     detail::ProgressReporter reporter(options.progress, options.cancel, "render", std::uint64_t(tiles_x) * tiles_y);
     oneapi::tbb::enumerable_thread_specific<detail::ComponentClock> clocks;
     std::atomic<std::uint64_t> non_finite{0};
@@ -74,9 +89,9 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             reporter.check_cancel();
             detail::enable_flush_to_zero();
             detail::ComponentClock& clock = clocks.local();
-            const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
-            for (int y = ty; y < std::min(h, ty + kTile); ++y) {
-                for (int x = tx; x < std::min(w, tx + kTile); ++x) {
+            const int tx = region.x0 + (tile % tiles_x) * kTile, ty = region.y0 + (tile / tiles_x) * kTile;
+            for (int y = ty; y < std::min(region.y1, ty + kTile); ++y) {
+                for (int x = tx; x < std::min(region.x1, tx + kTile); ++x) {
                     const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
                     detail::LayerSample acc;
                     for (int s = 0; s < spp; ++s) {
@@ -98,7 +113,8 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                         acc.photons += ls.photons;
                     }
                     const float inv = 1.0f / float(spp);
-                    const std::size_t o = std::size_t(pixel) * 3;
+                    const std::size_t o =
+                        (std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0)) * 3;
                     auto put = [&](Layer l, const glm::vec3& v) {
                         auto& img = frame.layers[std::size_t(l)];
                         if (!img) return;
