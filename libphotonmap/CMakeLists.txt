@@ -17,10 +17,26 @@ target_link_libraries(pm_flann INTERFACE PkgConfig::LZ4 OpenMP::OpenMP_CXX)
 add_library(photonmap SHARED
   src/core/names.cpp
   src/geometry/embree_scene.cpp
+  src/gltf/glb_container.cpp
+  src/gltf/gltf_accessor.cpp
+  src/gltf/gltf_accessor_data.cpp
+  src/gltf/gltf_image_check.cpp
+  src/gltf/gltf_loader.cpp
+  src/gltf/gltf_parser_input.cpp
+  src/gltf/gltf_uri.cpp
+  src/gltf/gltf_validate_animations.cpp
+  src/gltf/gltf_validate_materials.cpp
+  src/gltf/gltf_validate_meshes.cpp
+  src/gltf/gltf_validate_nodes.cpp
+  src/gltf/gltf_validate_resources.cpp
+  src/gltf/gltf_validate_root.cpp
+  src/gltf/gltf_validation.cpp
+  src/gltf/gltf_validation_context.cpp
+  src/gltf/material_mapping.cpp
   src/image/exr.cpp
   src/image/image_metrics.cpp
-  src/image/regions.cpp
   src/image/png.cpp
+  src/image/regions.cpp
   src/photons/kd_tree.cpp
   src/photons/photon_maps.cpp
   src/photons/photon_tracer.cpp
@@ -28,24 +44,8 @@ add_library(photonmap SHARED
   src/render/integrator.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
-  src/scene/gltf_accessor.cpp
-  src/scene/gltf_loader.cpp
-  src/scene/glb_container.cpp
-  src/scene/gltf_accessor_data.cpp
-  src/scene/gltf_image_check.cpp
-  src/scene/gltf_parser_input.cpp
-  src/scene/gltf_uri.cpp
-  src/scene/gltf_validate_animations.cpp
-  src/scene/gltf_validate_materials.cpp
-  src/scene/gltf_validate_meshes.cpp
-  src/scene/gltf_validate_nodes.cpp
-  src/scene/gltf_validate_resources.cpp
-  src/scene/gltf_validate_root.cpp
-  src/scene/gltf_validation.cpp
-  src/scene/gltf_validation_context.cpp
   src/scene/light_sampling.cpp
   src/scene/material.cpp
-  src/scene/material_mapping.cpp
   src/scene/scene.cpp
   src/settings/quality.cpp
   src/settings/settings_json.cpp

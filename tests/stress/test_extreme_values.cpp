@@ -3,7 +3,7 @@
 // slightly above 1 (clamped with a warning or refused, never an energy gain).
 #include "stress_support.hpp"
 
-#include "scene/material_mapping.hpp"
+#include "gltf/material_mapping.hpp"
 
 #include <gtest/gtest.h>
 

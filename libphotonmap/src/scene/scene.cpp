@@ -1,7 +1,7 @@
 #include "scene_data.hpp"
 
 #include "effects_analysis.hpp"
-#include "gltf_loader.hpp"
+#include "../gltf/gltf_loader.hpp"
 #include "light_sampling.hpp"
 #include "../sampling/warps.hpp"
 #include <photonmap/error.hpp>

@@ -1,6 +1,6 @@
 #pragma once
 // The one user of tinygltf: glTF / GLB bytes to SceneData (before finalize).
-#include "scene_data.hpp"
+#include "../scene/scene_data.hpp"
 #include <filesystem>
 #include <memory>
 #include <span>
