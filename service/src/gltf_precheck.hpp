@@ -1,9 +1,8 @@
 #pragma once
-// Checks of an upload made before the library sees it: its media type, and
-// that it is self-contained. A buffer or image uri that is not a data: URI is
-// refused here, so the loader is never even asked to open a file or URL.
-#include <optional>
-#include <span>
+// The one check of an upload made before the library sees it: its media type.
+// Everything about the bytes (container, JSON, external uris) is the
+// library's: load_upload loads with LoadOptions::allow_external_files = false,
+// so the document is parsed once and one rule owns the uri policy.
 #include <string>
 
 namespace pmd {
@@ -12,9 +11,5 @@ namespace pmd {
 // and application/octet-stream are accepted; the bytes decide. Parameters
 // (";charset=...") are ignored.
 bool is_scene_media_type(const std::string& content_type);
-
-// Throws pm::SceneError (-> 422) when the bytes are not a GLB/glTF whose JSON
-// parses, or when any buffers[i].uri / images[i].uri is not a data: URI.
-void check_self_contained(std::span<const unsigned char> bytes);
 
 } // namespace pmd

@@ -2,6 +2,7 @@
 #include "gltf_precheck.hpp"
 #include "render_queue.hpp"
 #include "router.hpp"
+#include "scene_builder.hpp"
 
 #include <photonmap/error.hpp>
 
@@ -74,16 +75,22 @@ TEST(RenderQueue, RefusesPastItsLengthAndBreaksPromisesOnShutdown) {
     EXPECT_THROW(waiting_result.get(), std::future_error); // dropped unrun
 }
 
-TEST(GltfPrecheck, RefusesExternalUrisAndBadContainers) {
+TEST(GltfPrecheck, UploadsAreLoadedSelfContainedAndMediaTypesChecked) {
     auto bytes = [](const std::string& s) {
         return std::vector<unsigned char>(s.begin(), s.end());
     };
-    EXPECT_NO_THROW(pmd::check_self_contained(bytes(R"({"buffers":[{"uri":"data:application/octet-stream;base64,AA=="}]})")));
-    EXPECT_THROW(pmd::check_self_contained(bytes(R"({"buffers":[{"uri":"/etc/hostname"}]})")), pm::SceneError);
-    EXPECT_THROW(pmd::check_self_contained(bytes(R"({"images":[{"uri":"http://x/y.png"}]})")), pm::SceneError);
-    EXPECT_THROW(pmd::check_self_contained(bytes(R"({"buffers":[{"uri":5}]})")), pm::SceneError);
-    EXPECT_THROW(pmd::check_self_contained(bytes("{\"buffers\":")), pm::SceneError);
-    EXPECT_THROW(pmd::check_self_contained(bytes("glTF\2\0\0\0")), pm::SceneError);
+    // The library owns the uri policy: load_upload refuses any external uri.
+    const std::string external = R"({"asset":{"version":"2.0"},"buffers":[{"uri":"/etc/hostname","byteLength":4}]})";
+    try {
+        pmd::load_upload(bytes(external), "upload");
+        ADD_FAILURE() << "an external buffer uri was accepted";
+    } catch (const pm::SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("refused"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(pmd::load_upload(bytes(R"({"asset":{"version":"2.0"},"images":[{"uri":"http://x/y.png"}]})"), "upload"),
+                 pm::SceneError);
+    EXPECT_THROW(pmd::load_upload(bytes("{\"buffers\":"), "upload"), pm::SceneError);
+    EXPECT_THROW(pmd::load_upload(bytes("glTF\2\0\0\0"), "upload"), pm::SceneError);
     EXPECT_TRUE(pmd::is_scene_media_type("model/gltf-binary"));
     EXPECT_TRUE(pmd::is_scene_media_type("application/json; charset=utf-8"));
     EXPECT_TRUE(pmd::is_scene_media_type(""));

@@ -46,8 +46,6 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     const pm::PhotonSettings settings = parse_photon_query(req.query, ctx.config.limits);
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size());
 
-    // Refuse external references before the loader could follow them.
-    check_self_contained(bytes);
     const std::string id = scene_id(bytes, settings);
 
     int status = 200;
