@@ -58,108 +58,26 @@ const normalize = (a) => scale(a, 1 / (length(a) || 1));
 const fmt = (v) => v.map((c) => +c.toFixed(4)).join(",");
 
 // ---------------------------------------------------------------------------
-// glTF: camera 0 and bounds from the uploaded file, so the orbit starts from
-// the scene's own view. Only the JSON is read (node transforms, accessor
-// min/max); the geometry itself is never decoded here.
-function gltfJson(bytes) {
-  const view = new DataView(bytes);
-  if (bytes.byteLength >= 20 && view.getUint32(0, true) === 0x46546c67) { // "glTF"
-    const chunkLength = view.getUint32(12, true);
-    if (view.getUint32(16, true) !== 0x4e4f534a) return null; // "JSON"
-    return JSON.parse(new TextDecoder().decode(new Uint8Array(bytes, 20, chunkLength)));
-  }
-  return JSON.parse(new TextDecoder().decode(new Uint8Array(bytes)));
-}
-
-// Column-major 4x4 as in glTF.
-function mat4Mul(a, b) {
-  const r = new Array(16).fill(0);
-  for (let c = 0; c < 4; c++)
-    for (let rr = 0; rr < 4; rr++)
-      for (let k = 0; k < 4; k++) r[c * 4 + rr] += a[k * 4 + rr] * b[c * 4 + k];
-  return r;
-}
-
-function nodeMatrix(node) {
-  if (node.matrix) return node.matrix.slice();
-  const [tx, ty, tz] = node.translation || [0, 0, 0];
-  const [x, y, z, w] = node.rotation || [0, 0, 0, 1];
-  const [sx, sy, sz] = node.scale || [1, 1, 1];
-  return [
-    (1 - 2 * (y * y + z * z)) * sx, 2 * (x * y + z * w) * sx, 2 * (x * z - y * w) * sx, 0,
-    2 * (x * y - z * w) * sy, (1 - 2 * (x * x + z * z)) * sy, 2 * (y * z + x * w) * sy, 0,
-    2 * (x * z + y * w) * sz, 2 * (y * z - x * w) * sz, (1 - 2 * (x * x + y * y)) * sz, 0,
-    tx, ty, tz, 1,
-  ];
-}
-
-const transformPoint = (m, p) => [0, 1, 2].map((i) => m[i] * p[0] + m[4 + i] * p[1] + m[8 + i] * p[2] + m[12 + i]);
-const transformDir = (m, d) => [0, 1, 2].map((i) => m[i] * d[0] + m[4 + i] * d[1] + m[8 + i] * d[2]);
-
-function analyseGltf(doc) {
-  const nodes = doc.nodes || [];
-  const scenes = doc.scenes || [];
-  const roots = scenes.length ? (scenes[doc.scene || 0].nodes || []) : nodes.map((_, i) => i);
-  let camera = null;
-  let lo = [Infinity, Infinity, Infinity];
-  let hi = [-Infinity, -Infinity, -Infinity];
-  const visit = (index, parent, depth) => {
-    const node = nodes[index];
-    if (!node || depth > 64) return;
-    const world = mat4Mul(parent, nodeMatrix(node));
-    if (camera === null && node.camera !== undefined && doc.cameras && doc.cameras[node.camera]) {
-      const cam = doc.cameras[node.camera];
-      if (cam.type === "perspective" && cam.perspective) {
-        camera = {
-          eye: transformPoint(world, [0, 0, 0]),
-          forward: normalize(transformDir(world, [0, 0, -1])),
-          up: normalize(transformDir(world, [0, 1, 0])),
-          yfov: cam.perspective.yfov,
-        };
-      }
-    }
-    if (node.mesh !== undefined && doc.meshes && doc.meshes[node.mesh]) {
-      for (const prim of doc.meshes[node.mesh].primitives || []) {
-        const acc = doc.accessors && doc.accessors[prim.attributes && prim.attributes.POSITION];
-        if (!acc || !acc.min || !acc.max) continue;
-        for (let corner = 0; corner < 8; corner++) {
-          const p = [0, 1, 2].map((i) => ((corner >> i) & 1 ? acc.max[i] : acc.min[i]));
-          const q = transformPoint(world, p);
-          lo = lo.map((v, i) => Math.min(v, q[i]));
-          hi = hi.map((v, i) => Math.max(v, q[i]));
-        }
-      }
-    }
-    for (const child of node.children || []) visit(child, world, depth + 1);
-  };
-  const identity = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
-  for (const r of roots) visit(r, identity, 0);
-  const bounds = Number.isFinite(lo[0]) ? { lo, hi } : null;
-  return { camera, bounds };
-}
-
-// The initial orbit pose {eye, target, yfov} for a scene, from its glTF.
-function initialView({ camera, bounds }) {
-  const center = bounds ? scale(add(bounds.lo, bounds.hi), 0.5) : [0, 0, 0];
-  const diagonal = bounds ? length(sub(bounds.hi, bounds.lo)) : 2;
-  if (camera) {
-    // Orbit about the point of the view ray nearest the scene's centre.
-    const t = dot(sub(center, camera.eye), camera.forward);
+// The initial orbit pose {eye, target, yfov} of a scene resource: its camera 0
+// (camera_poses) and its bounds ({min, max}), both from the server, so the
+// viewer never reads glTF itself. With a camera, the orbit pivots about the
+// point of the view ray nearest the scene's centre; without one, it looks at
+// the centre from one diagonal away.
+function initialView(scene) {
+  const b = scene && scene.bounds;
+  const ok = b && Array.isArray(b.min) && Array.isArray(b.max) && b.min.every(Number.isFinite) &&
+    b.max.every(Number.isFinite);
+  const center = ok ? scale(add(b.min, b.max), 0.5) : [0, 0, 0];
+  const diagonal = ok ? length(sub(b.max, b.min)) || 2 : 2;
+  const pose = scene && Array.isArray(scene.camera_poses) ? scene.camera_poses[0] : null;
+  if (pose) {
+    const forward = normalize(sub(pose.target, pose.eye));
+    const t = dot(sub(center, pose.eye), forward);
     const dist = t > 1e-3 ? t : diagonal / 2;
-    return { eye: camera.eye, target: add(camera.eye, scale(camera.forward, dist)), yfov: camera.yfov };
+    return { eye: pose.eye, target: add(pose.eye, scale(forward, dist)), yfov: pose.yfov || DEFAULT_YFOV };
   }
+  if (!ok) return null;
   return { eye: add(center, [0, 0, diagonal]), target: center, yfov: DEFAULT_YFOV };
-}
-
-// A pose {eye, target, yfov} from a server camera pose (scene.camera_poses,
-// where the server lists them). Its target is just ahead of the eye, so the
-// orbit pivots about the point of the view ray nearest the origin instead,
-// when that lies ahead.
-function viewFromPose(pose) {
-  const forward = normalize(sub(pose.target, pose.eye));
-  const t = -dot(pose.eye, forward);
-  const target = t > 1e-3 ? add(pose.eye, scale(forward, t)) : pose.target;
-  return { eye: pose.eye, target, yfov: pose.yfov || DEFAULT_YFOV };
 }
 
 // ---------------------------------------------------------------------------
@@ -454,10 +372,6 @@ async function upload() {
   $("upload").disabled = true;
   try {
     const bytes = await file.arrayBuffer();
-    let view = null;
-    try {
-      view = initialView(analyseGltf(gltfJson(bytes)));
-    } catch (_) { /* the server says what is wrong with the file */ }
     const params = new URLSearchParams();
     for (const [id, key] of [["global-photons", "global_photons"], ["caustic-photons", "caustic_photons"]]) {
       const v = $(id).value.trim();
@@ -468,6 +382,7 @@ async function upload() {
       method: "POST", body: bytes, headers: { "Content-Type": contentType(file) },
     });
     const scene = await response.json();
+    const view = initialView(scene);
     if (view) rememberView(scene.id, view);
     await refreshScenes(scene.id);
     openScene(scene.id, scene);
@@ -524,9 +439,9 @@ async function poll(token) {
     if (token !== state.pollToken) return;
     setBuildStatus(scene);
     setSceneInfo(scene);
-    if (!state.orbit && Array.isArray(scene.camera_poses) && scene.camera_poses[0]) {
-      // Not uploaded from this browser: start from the server's camera 0.
-      state.orbit = new Orbit(viewFromPose(scene.camera_poses[0]));
+    if (!state.orbit && initialView(scene)) {
+      // Not uploaded from this browser: start from the server's camera 0 and bounds.
+      state.orbit = new Orbit(initialView(scene));
       state.useSceneCamera = false;
       rememberView(scene.id, state.orbit.initial);
     }
@@ -554,8 +469,8 @@ async function poll(token) {
 // Orbit with the pointer, zoom with the wheel.
 function ensureOrbit() {
   if (!state.orbit) {
-    // No pose known for this scene (uploaded elsewhere, and the server lists
-    // no camera_poses): orbit a default view of the origin.
+    // No pose known for this scene (the server lists neither camera_poses
+    // nor bounds): orbit a default view of the origin.
     state.orbit = new Orbit({ eye: [0, 0, 4], target: [0, 0, 0], yfov: DEFAULT_YFOV });
   }
   state.useSceneCamera = false;
@@ -648,4 +563,4 @@ function init() {
 document.addEventListener("DOMContentLoaded", init);
 
 // For tests and the console.
-window.photonmapViewer = { state, Orbit, analyseGltf, initialView, availableLayers, formatServerTiming, LAYERS };
+window.photonmapViewer = { state, Orbit, initialView, availableLayers, formatServerTiming, LAYERS };

@@ -55,6 +55,7 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
         {"cameras", sum.value("cameras", 0)},
         {"camera_poses", sum.value("camera_poses", nlohmann::json::array())},
         {"triangles", sum.value("triangles", 0)},
+        {"bounds", sum.value("bounds", nlohmann::json::object())},
         {"lights", sum.value("lights", nlohmann::json::array())},
         {"cached", entry && entry->cached},
         {"upload_bytes", stored.upload_bytes},

@@ -8,6 +8,8 @@ import concurrent.futures
 import random
 import subprocess
 
+import pytest
+
 from conftest import SMALL_FRAME, SMALL_PHOTONS, assert_error
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -95,6 +97,19 @@ def test_pose_at_the_scene_camera_renders_that_camera(server, cornell_id):
     assert server.get(f"/v1/scenes/{cornell_id}/frame", params=moved).content != cam0
     r = server.post(f"/v1/scenes/{cornell_id}/paths", json={"poses": [pose]})
     assert server.get(f"/v1/scenes/{cornell_id}/paths/{r.json()['id']}/frames/0", params=SMALL_FRAME).content == cam0
+
+
+def test_scene_resource_carries_the_bounds_of_its_geometry(server, cornell, cornell_id):
+    """bounds = the world-space box of the geometry: the walls' accessor min/max
+    (untransformed nodes 0-5) lie on it, the transformed spheres inside it."""
+    d = cornell
+    lo, hi = [float("inf")] * 3, [float("-inf")] * 3
+    for node in d["nodes"][:6]:
+        acc = d["accessors"][d["meshes"][node["mesh"]]["primitives"][0]["attributes"]["POSITION"]]
+        lo = [min(a, b) for a, b in zip(lo, acc["min"])]
+        hi = [max(a, b) for a, b in zip(hi, acc["max"])]
+    b = server.scene(cornell_id)["bounds"]
+    assert b["min"] == pytest.approx(lo, abs=1e-5) and b["max"] == pytest.approx(hi, abs=1e-5), (b, lo, hi)
 
 
 def test_camera_path_frames_reuse_the_cached_maps(server, cornell_id):
