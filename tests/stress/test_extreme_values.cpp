@@ -111,8 +111,8 @@ TEST(ExtremeValues, DiffusePlusSpecularExactlyOneNeverGains) {
     std::shared_ptr<const pm::Scene> scene;
     const auto maps = closed_box(b, m, 20, &scene);
     const pm::Material& mat = scene->materials()[0];
-    for (int c = 0; c < 3; ++c) EXPECT_LE(mat.diffuse[c] + mat.specular[c] + mat.transmission[c], 1.0f);
-    EXPECT_NEAR(mat.diffuse.x + mat.specular.x, 1.0f, 1e-6f);
+    for (int c = 0; c < 3; ++c) EXPECT_LE(mat.nominal.d[c] + mat.nominal.s[c] + mat.nominal.t[c], 1.0f);
+    EXPECT_NEAR(mat.nominal.d.x + mat.nominal.s.x, 1.0f, 1e-6f);
     ASSERT_TRUE(pm::stress::photons_ok(*maps));
     const double phi = 4.0 * M_PI;
     const double stored = pm::stress::stored_power(maps->data().global).x;
@@ -144,10 +144,10 @@ TEST(ExtremeValues, MappedMaterialsNeverExceedOne) {
                         std::vector<std::string> warnings;
                         const pm::Material m = pm::detail::map_gltf_material(in, "material 0", warnings);
                         for (int c = 0; c < 3; ++c) {
-                            const float sum = m.diffuse[c] + m.specular[c] + m.transmission[c];
+                            const float sum = m.nominal.d[c] + m.nominal.s[c] + m.nominal.t[c];
                             ASSERT_LE(sum, 1.0f) << "color " << color << " metallic " << metallic << " t "
                                                  << transmission << " spec " << spec_color << " ior " << ior;
-                            ASSERT_GE(std::min({m.diffuse[c], m.specular[c], m.transmission[c]}), 0.0f);
+                            ASSERT_GE(std::min({m.nominal.d[c], m.nominal.s[c], m.nominal.t[c]}), 0.0f);
                         }
                         const bool out_of_range = color > 1.0f || color < 0.0f || metallic > 1.0f ||
                                                   metallic < 0.0f || transmission > 1.0f || transmission < 0.0f ||
@@ -185,7 +185,7 @@ TEST(ExtremeValues, FactorsAboveOneInAFileAreClampedOrRefused) {
     for (const auto& w : scene->warnings()) warned |= w.find("specularColorFactor") != std::string::npos;
     EXPECT_TRUE(warned);
     const pm::Material& mat = scene->materials()[0];
-    for (int c = 0; c < 3; ++c) EXPECT_LE(mat.diffuse[c] + mat.specular[c] + mat.transmission[c], 1.0f);
+    for (int c = 0; c < 3; ++c) EXPECT_LE(mat.nominal.d[c] + mat.nominal.s[c] + mat.nominal.t[c], 1.0f);
     const double phi = 4.0 * M_PI;
     EXPECT_LE(pm::stress::stored_power(maps->data().global).x, phi * 20 * (1.0 + 1e-5));
     EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0) * (1.0f + 1e-5f));

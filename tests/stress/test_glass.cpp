@@ -118,7 +118,8 @@ TEST(Glass, CoefficientsNeverExceedTheTransmissionWeight) {
     for (bool thin : {false, true})
         for (float ior : {1.0f, 1.5f, 3.0f}) {
             pm::Material m;
-            m.transmission = glm::vec3(1.0f);
+            m.metallic = 0.0f;
+            m.transmission = 1.0f;
             m.ior = ior;
             m.thin_walled = thin;
             for (bool front : {true, false})
@@ -129,8 +130,9 @@ TEST(Glass, CoefficientsNeverExceedTheTransmissionWeight) {
                     s.ng = s.ns = {0, 0, 1};
                     s.front = front;
                     s.material = &m;
+                    s.params = pm::detail::params_from_factors(m);
                     const glm::vec3 dir(std::sqrt(1.0f - c * c), 0.0f, front ? -c : c);
-                    const auto k = pm::detail::coefficients_at(m, s, dir);
+                    const auto k = pm::detail::coefficients_at(s, dir);
                     ASSERT_GE(k.s.x, 0.0f);
                     ASSERT_GE(k.t.x, 0.0f);
                     ASSERT_LE(k.s.x + k.t.x, 1.0f + 1e-6f) << "ior " << ior << " cos " << c;

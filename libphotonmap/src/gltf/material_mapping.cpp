@@ -1,5 +1,7 @@
 #include "material_mapping.hpp"
 
+#include "../shading/nominal_dst.hpp"
+
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
 #include <algorithm>
@@ -50,43 +52,26 @@ Material map_gltf_material(const GltfMaterialInput& in, const std::string& where
 
     Material m;
     m.name = in.name;
+    m.base_color = color;
+    m.metallic = metallic;
     m.roughness = roughness;
+    m.transmission = transmission;
     m.ior = ior;
+    m.specular_factor = spec_factor;
+    m.specular_color = spec_color;
     m.double_sided = in.double_sided;
-
-    // Reflectance at normal incidence of the dielectric base layer, as
-    // KHR_materials_specular defines it; specularFactor 0 leaves pure Lambert.
-    const float f0_ior = ((ior - 1.0f) / (ior + 1.0f)) * ((ior - 1.0f) / (ior + 1.0f));
-    const glm::vec3 f0 = glm::min(glm::vec3(f0_ior) * spec_color, glm::vec3(1.0f)) * spec_factor;
-
-    const float dielectric = 1.0f - metallic;
-    const float opaque = dielectric * (1.0f - transmission);
-    m.specular = metallic * color + opaque * f0;
-    m.diffuse = opaque * (1.0f - f0) * color;
-    // Fresnel of the transmissive part is exact and angle-dependent, so it is
-    // applied at each hit rather than folded into s here.
-    m.transmission = dielectric * transmission * color;
 
     m.thin_walled = !(in.has_volume && in.thickness > 0.0f);
     if (!m.thin_walled && std::isfinite(in.attenuation_distance) && in.attenuation_distance > 0.0f) {
         const glm::vec3 ac = glm::clamp(in.attenuation_color, glm::vec3(1e-6f), glm::vec3(1.0f));
         m.sigma_a = -glm::log(ac) / in.attenuation_distance;
     }
-    if (m.is_transmissive() && roughness >= kSmoothRoughness)
-        warnings.push_back(where + ": rough transmission is rendered as smooth refraction");
-
     const float strength = clamp_warn(in.emissive_strength, 0.0f, 1e9f, where + ": emissiveStrength", warnings);
     m.emission = clamp_warn(in.emissive, 0.0f, 1.0f, where + ": emissiveFactor", warnings) * strength;
 
-    // Guard the method's invariant d + s + t <= 1 per channel against rounding.
-    for (int c = 0; c < 3; ++c) {
-        const float sum = m.diffuse[c] + m.specular[c] + m.transmission[c];
-        if (sum > 1.0f) {
-            m.diffuse[c] /= sum;
-            m.specular[c] /= sum;
-            m.transmission[c] /= sum;
-        }
-    }
+    m.nominal = nominal_dst(params_from_factors(m));
+    if (m.is_transmissive() && roughness >= kSmoothRoughness)
+        warnings.push_back(where + ": rough transmission is rendered as smooth refraction");
     return m;
 }
 

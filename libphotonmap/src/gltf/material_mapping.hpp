@@ -1,7 +1,8 @@
 #pragma once
 // glTF metallicRoughness (+ transmission, ior, volume, specular, emissive
-// strength) onto the method's d / s / t material. Plain values in, so that the
-// mapping is testable without a glTF file.
+// strength) factors, validated and clamped, into pm::Material (with its
+// nominal d / s / t). Plain values in, so that the mapping is testable
+// without a glTF file.
 #include <photonmap/material.hpp>
 #include <glm/vec3.hpp>
 #include <limits>

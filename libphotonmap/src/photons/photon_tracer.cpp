@@ -33,7 +33,7 @@ void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power
             if (store) out.push_back({surf.p, power, ray.dir, surf.ng_facing()});
         }
 
-        const Coefficients c = coefficients_at(m, surf, ray.dir);
+        const Coefficients c = coefficients_at(surf, ray.dir);
         const EventChoice choice = choose_event(c, power, rng.uniform());
         glm::vec3 dir;
         switch (choice.event) {
@@ -43,14 +43,14 @@ void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power
             dir = sample_diffuse(surf, {rng.uniform(), rng.uniform()});
             break;
         case Event::specular: {
-            const float lobe = sample_specular(m, surf, ray.dir, {rng.uniform(), rng.uniform()}, dir);
+            const float lobe = sample_specular(surf, ray.dir, {rng.uniform(), rng.uniform()}, dir);
             if (!(lobe > 0.0f)) return;
             power *= lobe;
             ++specular_events;
             break;
         }
         case Event::transmit:
-            if (!sample_transmission(m, surf, ray.dir, dir)) return;
+            if (!sample_transmission(surf, ray.dir, dir)) return;
             ++specular_events;
             break;
         }

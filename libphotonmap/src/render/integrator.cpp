@@ -40,9 +40,9 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
       m_caustic_radius(float(settings.caustic_radius) * std::max(scene.bounds.diagonal(), 1e-30f)) {}
 
 glm::vec3 Integrator::emitted(const Surface& s) const {
-    const Material& m = *s.material;
-    if (!m.is_emissive() || !m_plan.emitted) return glm::vec3(0.0f);
-    return (s.front || m.double_sided) ? m.emission : glm::vec3(0.0f);
+    const ShadingParams& p = s.params;
+    if (!any_positive(p.emission) || !m_plan.emitted) return glm::vec3(0.0f);
+    return (s.front || p.double_sided) ? p.emission : glm::vec3(0.0f);
 }
 
 glm::vec3 Integrator::direct_irradiance(const Surface& s, int area_samples, Rng& rng) const {
@@ -89,15 +89,15 @@ std::optional<Integrator::DiffuseEnd> Integrator::follow_to_diffuse(Ray ray, Rng
         if (m.is_diffuse()) return DiffuseEnd{s, throughput};
         if (!m.is_specular()) return std::nullopt;
         // Pure specular surface: continue by Russian roulette over s and t.
-        const Coefficients c = coefficients_at(m, s, ray.dir);
+        const Coefficients c = coefficients_at(s, ray.dir);
         const EventChoice ch = choose_event(c, throughput, rng.uniform());
         glm::vec3 dir;
         if (ch.event == Event::specular) {
-            const float lobe = sample_specular(m, s, ray.dir, {rng.uniform(), rng.uniform()}, dir);
+            const float lobe = sample_specular(s, ray.dir, {rng.uniform(), rng.uniform()}, dir);
             if (!(lobe > 0.0f)) return std::nullopt;
             throughput *= lobe;
         } else if (ch.event == Event::transmit) {
-            if (!sample_transmission(m, s, ray.dir, dir)) return std::nullopt;
+            if (!sample_transmission(s, ray.dir, dir)) return std::nullopt;
         } else {
             return std::nullopt;
         }
@@ -118,14 +118,14 @@ glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) co
         if (!end) continue;
         // Radiance leaving the gather point: d/pi times its precomputed irradiance.
         const glm::vec3 e = m_maps.lookup_irradiance(end->surface.p, end->surface.ng_facing());
-        sum += end->throughput * end->surface.material->diffuse * (1.0f / kPi) * e;
+        sum += end->throughput * nominal_dst(end->surface.params).d * (1.0f / kPi) * e;
     }
     // Cosine-weighted sampling: E = pi * mean(L).
     return sum * (kPi / float(rays));
 }
 
 glm::vec3 Integrator::diffuse_radiance(const Surface& s, const glm::vec3&, int depth, Rng& rng) const {
-    const glm::vec3 albedo = s.material->diffuse * (1.0f / kPi);
+    const glm::vec3 albedo = nominal_dst(s.params).d * (1.0f / kPi);
     glm::vec3 e(0.0f);
     if (m_plan.direct) e += direct_irradiance(s, depth == 0 ? m_settings.area_samples : 1, rng);
     e += caustic_irradiance(s);
@@ -137,24 +137,23 @@ glm::vec3 Integrator::diffuse_radiance(const Surface& s, const glm::vec3&, int d
 glm::vec3 Integrator::specular_radiance(const Surface& s, const Ray& in, int depth, Rng& rng,
                                         int glossy_samples) const {
     if (depth >= m_settings.max_specular_depth) return glm::vec3(0.0f);
-    const Material& m = *s.material;
-    const Coefficients c = coefficients_at(m, s, in.dir);
+    const Coefficients c = coefficients_at(s, in.dir);
     const bool has_s = max_component(c.s) > 0.0f, has_t = max_component(c.t) > 0.0f;
     if (!has_s && !has_t) return glm::vec3(0.0f);
 
     auto reflected = [&]() {
-        const int n = (m.is_glossy() && !m.is_transmissive()) ? glossy_samples : 1;
+        const int n = (s.params.roughness >= kSmoothRoughness && !(s.params.transmission > 0.0f)) ? glossy_samples : 1;
         glm::vec3 sum(0.0f);
         for (int i = 0; i < n; ++i) {
             glm::vec3 dir;
-            const float lobe = sample_specular(m, s, in.dir, {rng.uniform(), rng.uniform()}, dir);
+            const float lobe = sample_specular(s, in.dir, {rng.uniform(), rng.uniform()}, dir);
             if (lobe > 0.0f) sum += lobe * radiance(spawn(s, dir), depth + 1, rng);
         }
         return sum / float(n);
     };
     auto transmitted = [&]() {
         glm::vec3 dir;
-        if (!sample_transmission(m, s, in.dir, dir)) return glm::vec3(0.0f);
+        if (!sample_transmission(s, in.dir, dir)) return glm::vec3(0.0f);
         return radiance(spawn(s, dir), depth + 1, rng);
     };
 
@@ -194,7 +193,7 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
     out.emitted = emitted(s);
 
     if (m.is_diffuse()) {
-        const glm::vec3 albedo = m.diffuse * (1.0f / kPi);
+        const glm::vec3 albedo = nominal_dst(s.params).d * (1.0f / kPi);
         if (m_plan.direct) {
             ScopedClock t(clock, ComponentClock::direct);
             out.direct = albedo * direct_irradiance(s, m_settings.area_samples, rng);
@@ -220,7 +219,7 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
         else end = follow_to_diffuse(ray, view_rng);
         if (end) {
             const glm::vec3 e = m_maps.lookup_irradiance(end->surface.p, end->surface.ng_facing());
-            out.photons = end->throughput * end->surface.material->diffuse * (1.0f / kPi) * e;
+            out.photons = end->throughput * nominal_dst(end->surface.params).d * (1.0f / kPi) * e;
         }
     }
     return out;

@@ -4,6 +4,7 @@
 // by the camera paths of the renderer.
 #include "fresnel.hpp"
 #include "ggx.hpp"
+#include "nominal_dst.hpp"
 #include "surface.hpp"
 #include "../sampling/rng.hpp"
 #include "../sampling/warps.hpp"
@@ -22,20 +23,24 @@ struct Coefficients {
 inline float max_component(const glm::vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 
 // Relative index n_t / n_i for a ray crossing the surface.
-inline float relative_ior(const Material& m, const Surface& surf) {
-    if (m.thin_walled) return m.ior;
-    return surf.front ? m.ior : 1.0f / m.ior;
+inline float relative_ior(const ShadingParams& p, const Surface& surf) {
+    if (p.thin_walled) return p.ior;
+    return surf.front ? p.ior : 1.0f / p.ior;
 }
 
-inline Coefficients coefficients_at(const Material& m, const Surface& surf, const glm::vec3& dir) {
-    Coefficients c{m.diffuse, m.specular, glm::vec3(0.0f)};
-    if (m.is_transmissive()) {
+inline bool any_positive(const glm::vec3& v) { return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f; }
+
+inline Coefficients coefficients_at(const Surface& surf, const glm::vec3& dir) {
+    const ShadingParams& p = surf.params;
+    const Material::Nominal n = nominal_dst(p);
+    Coefficients c{n.d, n.s, glm::vec3(0.0f)};
+    if (any_positive(n.t)) {
         const float cos_i = std::abs(glm::dot(dir, surf.ns));
-        float f = fresnel_dielectric(cos_i, relative_ior(m, surf));
+        float f = fresnel_dielectric(cos_i, relative_ior(p, surf));
         // A thin wall reflects at both faces: R + T^2 R / (1 - R^2) = 2R / (1 + R).
-        if (m.thin_walled) f = 2.0f * f / (1.0f + f);
-        c.s += m.transmission * f;
-        c.t = m.transmission * (1.0f - f);
+        if (p.thin_walled) f = 2.0f * f / (1.0f + f);
+        c.s += n.t * f;
+        c.t = n.t * (1.0f - f);
     }
     return c;
 }
@@ -79,10 +84,10 @@ inline glm::vec3 sample_diffuse(const Surface& surf, glm::vec2 u) {
 
 // Mirror reflection, or a GGX lobe sample for rough surfaces. Returns the
 // lobe weight in [0, 1] (0: the sample left through the surface).
-inline float sample_specular(const Material& m, const Surface& surf, const glm::vec3& dir, glm::vec2 u,
-                             glm::vec3& out) {
+inline float sample_specular(const Surface& surf, const glm::vec3& dir, glm::vec2 u, glm::vec3& out) {
+    const ShadingParams& p = surf.params;
     const glm::vec3 n = surf.ns_facing();
-    if (m.roughness < kSmoothRoughness || m.is_transmissive()) {
+    if (p.roughness < kSmoothRoughness || p.transmission > 0.0f) {
         out = glm::normalize(reflect(dir, n));
         if (glm::dot(out, surf.ng_facing()) <= 0.0f) out = glm::normalize(reflect(dir, surf.ng_facing()));
         return 1.0f;
@@ -94,7 +99,7 @@ inline float sample_specular(const Material& m, const Surface& surf, const glm::
         return 1.0f;
     }
     glm::vec3 wi;
-    const float w = ggx_sample_reflection(wo, m.roughness * m.roughness, u, wi);
+    const float w = ggx_sample_reflection(wo, p.roughness * p.roughness, u, wi);
     out = glm::normalize(frame.to_world(wi));
     if (glm::dot(out, surf.ng_facing()) <= 0.0f) return 0.0f;
     return w;
@@ -102,20 +107,20 @@ inline float sample_specular(const Material& m, const Surface& surf, const glm::
 
 // Refraction for solids; thin walls let light through unbent. False on TIR
 // (coefficients_at already gave TIR all of the weight to reflection).
-inline bool sample_transmission(const Material& m, const Surface& surf, const glm::vec3& dir, glm::vec3& out) {
-    if (m.thin_walled) {
+inline bool sample_transmission(const Surface& surf, const glm::vec3& dir, glm::vec3& out) {
+    if (surf.params.thin_walled) {
         out = dir;
         return true;
     }
-    return refract(dir, surf.ns_facing(), relative_ior(m, surf), out);
+    return refract(dir, surf.ns_facing(), relative_ior(surf.params, surf), out);
 }
 
 // Beer-Lambert attenuation over a segment of length t that ended at `surf`:
 // the segment ran inside a solid when it hit that solid from the back.
 inline glm::vec3 medium_transmittance(const Surface& surf, float t) {
-    const Material& m = *surf.material;
-    if (surf.front || m.thin_walled || !m.is_transmissive()) return glm::vec3(1.0f);
-    return glm::exp(-m.sigma_a * t);
+    const ShadingParams& p = surf.params;
+    if (surf.front || p.thin_walled || !(p.transmission > 0.0f && p.metallic < 1.0f)) return glm::vec3(1.0f);
+    return glm::exp(-p.sigma_a * t);
 }
 
 } // namespace pm::detail

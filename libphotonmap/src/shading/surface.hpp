@@ -1,6 +1,7 @@
 #pragma once
 // What a ray hit: position, normals and material, with the geometric normal
 // kept apart from the interpolated shading normal.
+#include "shading_params.hpp"
 #include "../geometry/ray.hpp"
 #include "../scene/scene_data.hpp"
 
@@ -14,6 +15,7 @@ struct Surface {
     glm::vec3 ns;          // unit shading normal, on the same side as ng
     bool front = true;     // the ray arrived on the front side
     const Material* material = nullptr;
+    ShadingParams params;  // the glTF values resolved at this hit: read these, not material's factors
     // Normals facing the side the ray came from.
     glm::vec3 ng_facing() const { return front ? ng : -ng; }
     glm::vec3 ns_facing() const { return front ? ns : -ns; }
@@ -43,6 +45,8 @@ inline Surface make_surface(const SceneData& scene, const Ray& ray, const Hit& h
     }
     s.front = glm::dot(ray.dir, s.ng) < 0.0f;
     s.material = &scene.materials[mesh.material];
+    // Factors only for now; textures and vertex colours multiply in here.
+    s.params = params_from_factors(*s.material);
     return s;
 }
 
