@@ -18,6 +18,7 @@ FrameResult render_frame(const FrameJob& job) {
     pm::RenderOptions options;
     options.cancel = job.cancel.get();
     options.threads = job.threads;
+    options.region = job.region;
 
     auto t0 = Clock::now();
     const pm::Frame frame = pm::render(*job.assets->scene, *job.assets->maps, job.camera, job.settings, options);

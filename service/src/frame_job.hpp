@@ -7,10 +7,12 @@
 
 #include <photonmap/camera.hpp>
 #include <photonmap/progress.hpp>
+#include <photonmap/render.hpp>
 
 #include <chrono>
 #include <future>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +41,7 @@ struct FrameJob {
     pm::Layer layer = pm::Layer::combined;
     ImageFormat format = ImageFormat::png;
     float exposure = 1.0f;
+    std::optional<pm::PixelRegion> region; // a tile of the frame
     pm::ThreadSettings threads;
 
     std::shared_ptr<pm::CancelToken> cancel = std::make_shared<pm::CancelToken>();

@@ -37,6 +37,27 @@ std::string human_bytes(std::size_t b) {
     return buf;
 }
 
+// SIGTERM with --drain-seconds: report not-ready, keep serving while frames
+// queued, rendering or waiting for a build finish, then return. Stays at
+// least one second (a proxy's health-check interval) so that the proxy takes
+// the replica out before its listener closes; a second signal ends it early.
+void drain(double seconds, const sigset_t& signals, std::atomic<bool>& draining, const pmd::MapCache& cache,
+           const pmd::RenderQueue& renders) {
+    using Clock = std::chrono::steady_clock;
+    draining = true;
+    std::fprintf(stderr, "photonmapd: SIGTERM received, draining (up to %.0f s): /healthz answers 503\n", seconds);
+    const auto t0 = Clock::now();
+    const auto deadline = t0 + std::chrono::duration<double>(seconds);
+    const auto earliest = t0 + std::chrono::duration<double>(std::min(1.0, seconds));
+    const timespec tick{0, 50'000'000};
+    while (Clock::now() < deadline) {
+        if (sigtimedwait(&signals, nullptr, &tick) > 0) break; // asked again: stop now
+        const bool idle = renders.waiting() == 0 && renders.running() == 0 && cache.builds_in_progress() == 0;
+        if (idle && Clock::now() >= earliest) break;
+    }
+    std::fprintf(stderr, "photonmapd: drained after %.1f s\n", std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
 int run(pmd::ServiceConfig config) {
     using namespace pmd;
     // Block the shutdown signals in every thread; main waits for them below.
@@ -64,7 +85,8 @@ int run(pmd::ServiceConfig config) {
     metrics.add_gauge("photonmap_scenes_stored", "Scenes in the data directory", [&] { return double(scenes.size()); });
 
     Router router(&metrics);
-    ServiceContext ctx{config, scenes, paths, cache, renders, metrics};
+    std::atomic<bool> draining{false};
+    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, &draining};
     register_routes(router, ctx);
 
     HttpServerOptions http;
@@ -108,6 +130,7 @@ int run(pmd::ServiceConfig config) {
 
     int sig = 0;
     sigwait(&signals, &sig);
+    if (sig == SIGTERM && config.drain_seconds > 0.0 && !served) drain(config.drain_seconds, signals, draining, cache, renders);
     std::fprintf(stderr, "photonmapd: %s received, shutting down\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
     server.stop();      // no new connections
     cache.shutdown();   // cancel builds; frames waiting for them answer 503

@@ -66,6 +66,24 @@ void apply_preset(const QueryParams& query, pm::PhotonSettings& photons, pm::Ren
 
 } // namespace
 
+pm::PixelRegion parse_region(const std::string& parameter, const std::string& text) {
+    int v[4] = {0, 0, 0, 0};
+    std::size_t start = 0;
+    for (int i = 0; i < 4; ++i) {
+        const std::size_t comma = text.find(',', start);
+        const bool last = i == 3;
+        if (last != (comma == std::string::npos))
+            throw QueryError(parameter, parameter + ": expected four integers x0,y0,x1,y1, got '" + text + "'");
+        const std::string part = text.substr(start, last ? std::string::npos : comma - start);
+        v[i] = int(parse_index(parameter, part)); // non-negative, at most 1e6
+        start = comma + 1;
+    }
+    const pm::PixelRegion r{v[0], v[1], v[2], v[3]};
+    if (r.x0 >= r.x1 || r.y0 >= r.y1)
+        throw QueryError(parameter, parameter + ": '" + text + "' is empty (need x0 < x1 and y0 < y1)");
+    return r;
+}
+
 glm::vec3 parse_vec3(const std::string& parameter, const std::string& text) {
     glm::vec3 v(0.0f);
     std::size_t start = 0;
@@ -154,6 +172,8 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
             const double e = parse_double(key, value);
             if (!(e > 0.0 && e <= 1e6)) throw QueryError(key, "exposure: must be in (0, 1e6]");
             q.exposure = float(e);
+        } else if (key == "region") {
+            q.region = parse_region(key, value);
         } else if (key == "wait") {
             const double w = parse_double(key, value);
             if (w < 0.0) throw QueryError(key, "wait: must be >= 0 seconds");
@@ -184,10 +204,21 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
     }
 
     validate_settings(q.render);
-    const std::uint64_t pixels = std::uint64_t(q.render.width) * std::uint64_t(q.render.height);
+    if (q.region) {
+        const pm::PixelRegion& r = *q.region;
+        if (r.x1 > q.render.width || r.y1 > q.render.height)
+            throw QueryError("region", "region: " + std::to_string(r.x0) + "," + std::to_string(r.y0) + "," +
+                                           std::to_string(r.x1) + "," + std::to_string(r.y1) + " reaches outside the " +
+                                           std::to_string(q.render.width) + "x" + std::to_string(q.render.height) +
+                                           " frame");
+    }
+    // The pixels rendered: a region's, so one big frame can be split into tiles.
+    const std::uint64_t pixels = q.region ? std::uint64_t(q.region->width()) * std::uint64_t(q.region->height())
+                                          : std::uint64_t(q.render.width) * std::uint64_t(q.render.height);
     if (pixels > limits.max_pixels)
-        throw QueryError("width", "width x height = " + std::to_string(pixels) + " exceeds the limit of " +
-                                      std::to_string(limits.max_pixels) + " pixels (--max-pixels)");
+        throw QueryError(q.region ? "region" : "width",
+                         std::string(q.region ? "the region's " : "") + "width x height = " + std::to_string(pixels) +
+                             " exceeds the limit of " + std::to_string(limits.max_pixels) + " pixels (--max-pixels)");
     if (q.render.spp > limits.max_spp)
         throw QueryError("spp", "spp: " + std::to_string(q.render.spp) + " exceeds the limit of " +
                                     std::to_string(limits.max_spp) + " (--max-spp)");

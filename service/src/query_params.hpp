@@ -6,10 +6,12 @@
 #include "service_limits.hpp"
 
 #include <photonmap/frame.hpp>
+#include <photonmap/render.hpp>
 #include <photonmap/settings.hpp>
 
 #include <glm/vec3.hpp>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -54,10 +56,15 @@ struct FrameQuery {
     ImageFormat format = ImageFormat::png;
     float exposure = 1.0f;      // PNG only
     double wait_seconds = 10.0; // how long to wait for a build in progress
+    std::optional<pm::PixelRegion> region; // region=x0,y0,x1,y1: only these pixels (a tile)
 };
 
+// "x0,y0,x1,y1": integers with x0 < x1, y0 < y1, all >= 0 (the frame's size
+// is checked once width and height are known).
+pm::PixelRegion parse_region(const std::string& parameter, const std::string& text);
+
 // GET .../frame and path frames: camera, RenderSettings field names, `quality`
-// (the preset's render part as baseline), layer, format, exposure, wait.
+// (the preset's render part as baseline), layer, format, exposure, wait, region.
 // With camera_allowed false (a path frame,
 // whose pose comes from the path) any camera parameter is an error.
 FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, bool camera_allowed = true);

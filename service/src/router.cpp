@@ -1,6 +1,7 @@
 #include "router.hpp"
 #include "api_error.hpp"
 #include "query_params.hpp"
+#include "scene_store.hpp"
 
 #include <photonmap/error.hpp>
 
@@ -56,6 +57,9 @@ HttpResponse Router::run(const Route& route, const HttpRequest& request) const {
         HttpResponse r = error_response(e.status(), e.code(), e.what());
         for (const auto& h : e.headers()) r.headers.push_back(h);
         return r;
+    } catch (const StoreUnavailable& e) {
+        // A read-only or full data directory: the server's fault, not the request's.
+        return error_response(507, "insufficient_storage", e.what());
     } catch (const QueryError& e) {
         return error_response(400, "bad_request", e.what());
     } catch (const pm::SceneError& e) {

@@ -51,7 +51,7 @@ std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> byte
     return pm::Scene::load_from_memory(bytes, options);
 }
 
-BuildFunction make_scene_builder(const SceneStore& store, Metrics& metrics, pm::ThreadSettings threads) {
+BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::ThreadSettings threads) {
     return [&store, &metrics, threads](const std::string& id, std::shared_ptr<const pm::Scene> scene,
                                        BuildContext& ctx) -> AssetsPtr {
         const auto t_start = Clock::now();

@@ -21,6 +21,6 @@ std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> byte
 // The build function for MapCache: reads the scene from `store` (unless
 // preloaded), builds its maps with the stored photon settings and counts
 // photons traced and kd-trees built in `metrics`.
-BuildFunction make_scene_builder(const SceneStore& store, Metrics& metrics, pm::ThreadSettings threads);
+BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::ThreadSettings threads);
 
 } // namespace pmd

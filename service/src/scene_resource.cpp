@@ -64,6 +64,12 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
     if (entry && !entry->phase.empty()) r["phase"] = entry->phase;
     if (entry && entry->status == BuildStatus::failed)
         r["error"] = {{"code", entry->error_code}, {"message", entry->error_message}};
+    if (!stored.corrupt.empty()) {
+        // Quarantined: scene.bin fails its content hash; a re-upload repairs it.
+        r["status"] = "corrupt";
+        r["error"] = {{"code", "corrupt"},
+                      {"message", "the stored copy is corrupt (" + stored.corrupt + "); upload the scene again to repair it"}};
+    }
 
     nlohmann::json warnings = sum.value("warnings", nlohmann::json::array());
     const bool held = entry && entry->cached;

@@ -68,6 +68,10 @@ std::string usage_text() {
   --max-path-frames N      most frames in a camera path (default 10000)
   --request-timeout S      socket read/write timeout and longest wait for a render (default 120)
   --keep-alive-timeout S   idle keep-alive connections are closed after S seconds (default 5)
+  --no-build-on-upload     store uploads without building; the first GET of the scene or a frame builds
+                           (for replicas behind a proxy that hashes on the scene id)
+  --drain-seconds S        on SIGTERM report not-ready on /healthz and finish queued and running frames,
+                           exiting when idle or after S seconds (default 0: cancel them at once)
   --quiet                  no request log on stderr
   --help, --version
 )";
@@ -92,6 +96,7 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--max-wait-seconds", [&](auto& f, auto& v) { c.limits.max_wait_seconds = parse_seconds(f, v); }},
         {"--max-path-frames", [&](auto& f, auto& v) { c.limits.max_path_frames = int(parse_int(f, v, 1, 1'000'000)); }},
         {"--request-timeout", [&](auto& f, auto& v) { c.request_timeout = parse_seconds(f, v); }},
+        {"--drain-seconds", [&](auto& f, auto& v) { c.drain_seconds = parse_seconds(f, v); }},
         {"--keep-alive-timeout", [&](auto& f, auto& v) { c.keep_alive_timeout = int(parse_int(f, v, 1, 3600)); }},
     };
     for (int i = 1; i < argc; ++i) {
@@ -106,6 +111,10 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         }
         if (a == "--quiet") {
             c.log_requests = false;
+            continue;
+        }
+        if (a == "--no-build-on-upload") {
+            c.build_on_upload = false;
             continue;
         }
         if (a == "--no-web") {

@@ -23,6 +23,14 @@ struct ServiceConfig {
     double request_timeout = 120.0;                // seconds: socket reads/writes and a frame's render wait
     int keep_alive_timeout = 5;                    // seconds an idle keep-alive connection is kept
     bool log_requests = true;
+    // Behind a scene-hashing proxy the replica taking an upload (POST
+    // /v1/scenes hashes alike for every scene) is rarely the one that serves
+    // it: store only, and let the scene's owner build on first use.
+    bool build_on_upload = true;
+    // SIGTERM: /healthz turns 503 "draining" at once, frames already queued
+    // or rendering finish, and the process exits when idle or after this
+    // many seconds, whichever comes first (0: cancel at once, as on SIGINT).
+    double drain_seconds = 0.0;
     Limits limits;
 };
 

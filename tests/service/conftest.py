@@ -85,9 +85,9 @@ def start_server(binary, tmp_path):
     stopped (SIGTERM, exit status 0 asserted) when the test ends."""
     started: list[Photonmapd] = []
 
-    def start(*args: str, data_dir: Path | None = None) -> Photonmapd:
+    def start(*args: str, data_dir: Path | None = None, wrapper: list[str] | None = None) -> Photonmapd:
         d = data_dir or tmp_path / f"data{len(started)}"
-        srv = Photonmapd(binary, d, "--quiet", *args, log_dir=tmp_path).start()
+        srv = Photonmapd(binary, d, "--quiet", *args, log_dir=tmp_path, wrapper=wrapper).start()
         started.append(srv)
         return srv
 

@@ -61,8 +61,10 @@ def parse_metrics(text: str) -> dict[str, float]:
 
 
 class Photonmapd:
-    def __init__(self, binary: Path, data_dir: Path, *args: str, log_dir: Path | None = None):
+    def __init__(self, binary: Path, data_dir: Path, *args: str, log_dir: Path | None = None,
+                 wrapper: list[str] | None = None):
         self.binary = Path(binary)
+        self.wrapper = list(wrapper or [])  # e.g. setpriv ... to run as another user
         self.data_dir = Path(data_dir)
         self.args = [str(a) for a in args]
         self.proc: subprocess.Popen | None = None
@@ -73,7 +75,7 @@ class Photonmapd:
 
     # -- process -----------------------------------------------------------------
     def start(self, timeout: float = 30.0) -> "Photonmapd":
-        cmd = [str(self.binary), "--host", "127.0.0.1", "--port", "0", "--data-dir", str(self.data_dir),
+        cmd = [*self.wrapper, str(self.binary), "--host", "127.0.0.1", "--port", "0", "--data-dir", str(self.data_dir),
                "--no-web", *self.args]
         self.log = open(self.log_path, "ab")
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self.log, stdin=subprocess.DEVNULL)

@@ -22,6 +22,12 @@ std::string ms(double seconds) {
     return buf;
 }
 
+[[noreturn]] void throw_corrupt(const StoredScene& s) {
+    throw ApiError(409, "corrupt",
+                   "the stored copy of scene " + s.id + " is corrupt (" + s.corrupt +
+                       "); upload the scene again to repair it");
+}
+
 // The scene's built assets, waiting up to wait_s for a build; cache errors as API errors.
 MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s) {
     try {
@@ -33,6 +39,9 @@ MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, do
                       to_string(e.status), e.progress * 100.0);
         throw ApiError(503, "not_ready", msg, {{"Retry-After", std::to_string(retry)}});
     } catch (const BuildFailed& e) {
+        // The build found scene.bin failing its content hash (the store marked it).
+        if (const std::optional<StoredScene> s = ctx.scenes.get(id); s && !s->corrupt.empty())
+            throw_corrupt(*s);
         if (e.code == "cancelled")
             throw ApiError(503, "not_ready", "the build was cancelled: " + std::string(e.what()), {{"Retry-After", "1"}});
         if (e.code == "invalid_scene") throw ApiError(422, "invalid_scene", e.what());
@@ -65,6 +74,7 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
                          const std::optional<pm::Camera>& path_camera) {
     // Validate the camera before anything is built or queued.
     std::optional<pm::Camera> camera = path_camera ? path_camera : check_camera(stored, query.camera);
+    if (!stored.corrupt.empty()) throw_corrupt(stored);
 
     const MapCache::Acquired acquired = acquire_assets(ctx, stored.id, query.wait_seconds);
     const AssetsPtr& assets = acquired.assets;
@@ -83,6 +93,7 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     job->layer = query.layer;
     job->format = query.format;
     job->exposure = query.exposure;
+    job->region = query.region;
     std::future<FrameResult> result = job->promise.get_future();
 
     try {
@@ -130,6 +141,9 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     r.header("X-Photonmap-Cache", acquired.hit ? "hit" : "miss");
     r.header("X-Photonmap-Scene", stored.id);
     r.header("X-Photonmap-Layers", frame.layers);
+    if (query.region)
+        r.header("X-Photonmap-Region", std::to_string(query.region->x0) + "," + std::to_string(query.region->y0) + "," +
+                                           std::to_string(query.region->x1) + "," + std::to_string(query.region->y1));
     return r;
 }
 

@@ -8,8 +8,17 @@
 namespace pmd {
 
 void register_ops_routes(Router& router, ServiceContext& ctx) {
+    // 200 "ok"; 200 "degraded" with the problems when the data directory
+    // cannot be written (frames of stored scenes still work, uploads get 507);
+    // 503 "draining" after SIGTERM, so a proxy's check takes the replica out.
     router.add("GET", "/healthz", [&ctx](const HttpRequest&) {
-        const nlohmann::json body = {{"status", "ok"},
+        const bool draining = ctx.draining && ctx.draining->load();
+        const std::string store_problem = ctx.scenes.write_problem();
+        nlohmann::json problems = nlohmann::json::array();
+        if (!store_problem.empty()) problems.push_back(store_problem);
+        const char* status = draining ? "draining" : store_problem.empty() ? "ok" : "degraded";
+        const nlohmann::json body = {{"status", status},
+                                     {"problems", problems},
                                      {"version", pm::kVersion},
                                      {"scenes", ctx.scenes.size()},
                                      {"cache_bytes", ctx.cache.bytes()},
@@ -17,7 +26,7 @@ void register_ops_routes(Router& router, ServiceContext& ctx) {
                                      {"builds_in_progress", ctx.cache.builds_in_progress()},
                                      {"renders_running", ctx.renders.running()},
                                      {"renders_waiting", ctx.renders.waiting()}};
-        return json_response(200, body.dump());
+        return json_response(draining ? 503 : 200, body.dump());
     });
     router.add("GET", "/metrics", [&ctx](const HttpRequest&) {
         HttpResponse r;

@@ -49,7 +49,9 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     const std::string id = scene_id(bytes, settings);
 
     int status = 200;
-    if (!ctx.scenes.get(id)) {
+    const std::optional<StoredScene> known = ctx.scenes.get(id);
+    // A corrupt stored copy is rewritten from these bytes (they hash to the id).
+    if (!known || !known->corrupt.empty()) {
         const std::shared_ptr<const pm::Scene> scene = load_upload(bytes, "upload");
         StoredScene stored;
         stored.id = id;
@@ -61,9 +63,10 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         if (created) {
             status = 202;
             ctx.metrics.scenes_uploaded.inc();
+            if (known) ctx.cache.erase(id); // a failed build of the corrupt copy
         }
-        ctx.cache.ensure(id, created ? scene : nullptr);
-    } else {
+        if (ctx.config.build_on_upload) ctx.cache.ensure(id, created ? scene : nullptr);
+    } else if (ctx.config.build_on_upload) {
         ctx.cache.ensure(id); // rebuilds maps evicted or lost in a restart
     }
     const std::optional<StoredScene> stored = ctx.scenes.get(id);
@@ -77,7 +80,10 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
 
 StoredScene require_scene(const ServiceContext& ctx, const std::string& id) {
     std::optional<StoredScene> s = is_valid_id(id) ? ctx.scenes.get(id) : std::nullopt;
-    if (!s) throw ApiError(404, "not_found", "no scene with id '" + id + "'");
+    if (!s) {
+        if (is_valid_id(id)) ctx.cache.erase(id); // maps of a scene another replica deleted
+        throw ApiError(404, "not_found", "no scene with id '" + id + "'");
+    }
     return *s;
 }
 
@@ -95,7 +101,7 @@ void register_scene_routes(Router& router, ServiceContext& ctx) {
     // gets there. The listing above only reports.
     router.add("GET", "/v1/scenes/{id}", [&ctx](const HttpRequest& req) {
         const StoredScene stored = require_scene(ctx, req.param("id"));
-        if (!ctx.cache.info(stored.id)) ctx.cache.ensure(stored.id);
+        if (stored.corrupt.empty() && !ctx.cache.info(stored.id)) ctx.cache.ensure(stored.id);
         return json_response(200, resource_of(ctx, stored).dump());
     });
 

@@ -9,6 +9,8 @@
 #include "../scene_store.hpp"
 #include "../service_config.hpp"
 
+#include <atomic>
+
 namespace pmd {
 
 struct ServiceContext {
@@ -18,6 +20,9 @@ struct ServiceContext {
     MapCache& cache;
     RenderQueue& renders;
     Metrics& metrics;
+    // Set by main on SIGTERM with --drain-seconds: /healthz answers 503 so that
+    // proxies and Kubernetes stop sending new work.
+    const std::atomic<bool>* draining = nullptr;
 };
 
 // Each registers its group of routes (docs/api.md).
