@@ -18,10 +18,12 @@ from .errors import (ApiError, BadRequest, BuildFailed, BuildTimeout, Conflict, 
 from .client import (DEFAULT_SERVER, LAYERS, PHOTON_SETTINGS, RENDER_SETTINGS, Client,  # noqa: E402
                      Frame, Upload, parse_metrics, parse_server_timing)
 from .camera_path import orbit_poses, path_body_from_json  # noqa: E402
+from .tiles import TiledFrame, render_tiled, tile_regions  # noqa: E402
 
 __all__ = [
     "Client", "Frame", "Upload", "DEFAULT_SERVER", "LAYERS", "PHOTON_SETTINGS", "RENDER_SETTINGS",
     "parse_metrics", "parse_server_timing", "orbit_poses", "path_body_from_json",
+    "render_tiled", "tile_regions", "TiledFrame",
     "PhotonmapError", "ServerUnreachable", "BuildFailed", "BuildTimeout", "ApiError", "BadRequest",
     "NotFound", "MethodNotAllowed", "Conflict", "PayloadTooLarge", "UnsupportedMediaType",
     "InvalidScene", "QueueFull", "NotReady", "InternalError",
