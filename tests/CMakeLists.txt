@@ -1,5 +1,5 @@
 # Every suite registers itself with CTest; labels: library, validation,
-# service, clients, browser, stress, slow.
+# service, clients, browser, stress, slow, scaleout.
 add_subdirectory(library)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/clients/CMakeLists.txt)
@@ -18,4 +18,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/service/CMakeLists.txt)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
   add_subdirectory(validation)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/CMakeLists.txt)
+  add_subdirectory(scaleout)
 endif()
