@@ -1,7 +1,38 @@
-# photonmap on Debian 12: the same install script as CI and the README.
-FROM debian:12
+# photonmapd image for Kubernetes (deploy/kubernetes). Two stages: build with
+# the project's own install script, run on Debian 12 slim with only the runtime
+# libraries (docker/runtime-packages.txt) and the installed binaries, which
+# find libphotonmap.so through their RPATH ($ORIGIN/../lib). No Docker engine
+# is on the development machines: scripts/runtime-stage.sh performs the
+# runtime stage's steps without Docker, and CI runs it.
+
+FROM debian:12 AS build
 WORKDIR /src/photonmap
+# The package list first, so that a source change does not reinstall the toolchain.
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN ./scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN ./scripts/setup.sh && cmake --install build --prefix /usr/local
+RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/photonmap \
+      -DPHOTONMAP_BUILD_TESTS=OFF -DPHOTONMAP_BUILD_BENCH=OFF \
+ && cmake --build /build \
+ && DESTDIR=/stage cmake --install /build
+
+FROM debian:12-slim AS runtime
+SHELL ["/bin/bash", "-o", "pipefail", "-c"]
+COPY docker/runtime-packages.txt /tmp/runtime-packages.txt
+RUN apt-get update \
+ && grep -v '^#' /tmp/runtime-packages.txt | xargs apt-get install -y --no-install-recommends \
+ && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
+RUN groupadd --system --gid 10001 photonmap \
+ && useradd --system --uid 10001 --gid photonmap --home-dir /var/lib/photonmap --shell /usr/sbin/nologin photonmap \
+ && mkdir -p /var/lib/photonmap \
+ && chown photonmap:photonmap /var/lib/photonmap
+COPY --from=build /stage/opt/photonmap /opt/photonmap
+# Numeric, so that Kubernetes' runAsNonRoot can verify it.
+USER 10001:10001
+VOLUME ["/var/lib/photonmap"]
 EXPOSE 8080
-CMD ["photonmapd", "--host", "0.0.0.0", "--port", "8080", "--data-dir", "/var/lib/photonmap"]
+HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
+  CMD ["curl", "-fsS", "-o", "/dev/null", "http://127.0.0.1:8080/healthz"]
+ENTRYPOINT ["/opt/photonmap/bin/photonmapd"]
+# Inside a container the service must listen beyond loopback.
+CMD ["--host", "0.0.0.0", "--port", "8080", "--data-dir", "/var/lib/photonmap"]

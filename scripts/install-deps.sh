@@ -14,4 +14,4 @@ $SUDO apt-get install -y \
   libgtest-dev libgmock-dev clang libclang-rt-14-dev libomp-14-dev \
   python3 python3-numpy python3-matplotlib python3-requests python3-pytest \
   chromium chromium-driver python3-selenium fonts-liberation \
-  curl haproxy
+  curl haproxy golang-go python3-venv

@@ -1,5 +1,5 @@
 # Every suite registers itself with CTest; labels: library, validation,
-# service, clients, browser, stress, slow, scaleout.
+# service, clients, browser, stress, slow, scaleout, deploy.
 add_subdirectory(library)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/clients/CMakeLists.txt)
@@ -22,3 +22,4 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/CMakeLists.txt)
   add_subdirectory(scaleout)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/deploy.cmake)
