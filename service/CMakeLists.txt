@@ -11,9 +11,11 @@ find_package(Threads REQUIRED)
 add_library(photonmapd_core STATIC
   src/api_error.cpp
   src/camera_path.cpp
+  src/connection_pool.cpp
   src/content_hash.cpp
   src/frame_job.cpp
   src/gltf_precheck.cpp
+  src/log_text.cpp
   src/map_cache.cpp
   src/metrics.cpp
   src/path_store.cpp

@@ -19,6 +19,7 @@ struct HttpRequest {
     std::map<std::string, std::string> headers;    // keys lower case
     std::string_view body;                         // valid for the duration of the handler
     std::map<std::string, std::string> path_params; // filled by the router: {id} -> value
+    std::string tenant;                            // who the bearer token names ("" without --auth-tokens)
 
     // Header value or "" when absent; `name` in lower case.
     std::string header(const std::string& name) const {

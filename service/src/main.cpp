@@ -96,6 +96,8 @@ int run(pmd::ServiceConfig config) {
     http.max_body_bytes = config.limits.max_body_bytes;
     http.io_timeout_s = config.request_timeout;
     http.keep_alive_timeout_s = config.keep_alive_timeout;
+    http.head_timeout_s = config.head_timeout;
+    http.cors_origins = config.cors_origins;
     http.web_dir = config.web_dir;
     if (config.log_requests) {
         static std::mutex log_mutex;
@@ -105,6 +107,12 @@ int run(pmd::ServiceConfig config) {
         };
     }
     HttpServer server(http, router);
+    metrics.add_gauge("photonmap_http_connections_open", "Connections accepted and not yet closed",
+                      [&] { return double(server.connection_stats().open); });
+    metrics.add_gauge("photonmap_http_head_timeouts_total", "Connections closed for not sending a request head in time",
+                      [&] { return double(server.connection_stats().head_timeouts); });
+    metrics.add_gauge("photonmap_http_evictions_total", "Connections waiting for a head closed to make room",
+                      [&] { return double(server.connection_stats().evictions); });
     const int port = server.bind();
 
     std::fprintf(stderr,

@@ -64,6 +64,27 @@ void apply_preset(const QueryParams& query, pm::PhotonSettings& photons, pm::Ren
     }
 }
 
+int hex_digit(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+std::string url_decode(std::string_view s) {
+    std::string out;
+    out.reserve(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '+') out += ' ';
+        else if (s[i] == '%' && i + 2 < s.size() && hex_digit(s[i + 1]) >= 0 &&
+                 hex_digit(s[i + 2]) >= 0) {
+            out += char(hex_digit(s[i + 1]) * 16 + hex_digit(s[i + 2]));
+            i += 2;
+        } else out += s[i];
+    }
+    return out;
+}
+
 } // namespace
 
 pm::PixelRegion parse_region(const std::string& parameter, const std::string& text) {
@@ -82,6 +103,23 @@ pm::PixelRegion parse_region(const std::string& parameter, const std::string& te
     if (r.x0 >= r.x1 || r.y0 >= r.y1)
         throw QueryError(parameter, parameter + ": '" + text + "' is empty (need x0 < x1 and y0 < y1)");
     return r;
+}
+
+QueryParams parse_query_string(std::string_view text) {
+    QueryParams out;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t amp = text.find('&', start);
+        if (amp == std::string_view::npos) amp = text.size();
+        const std::string_view kv = text.substr(start, amp - start);
+        if (!kv.empty()) {
+            const std::size_t eq = kv.find('=');
+            out.emplace_back(url_decode(kv.substr(0, eq)),
+                             eq == std::string_view::npos ? std::string() : url_decode(kv.substr(eq + 1)));
+        }
+        start = amp + 1;
+    }
+    return out;
 }
 
 glm::vec3 parse_vec3(const std::string& parameter, const std::string& text) {

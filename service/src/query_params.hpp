@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <variant>
 
 namespace pmd {
@@ -68,6 +69,10 @@ pm::PixelRegion parse_region(const std::string& parameter, const std::string& te
 // With camera_allowed false (a path frame,
 // whose pose comes from the path) any camera parameter is an error.
 FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, bool camera_allowed = true);
+
+// "a=1&b=x%20y" -> pairs in order, percent- and '+'-decoded, repeats kept
+// (so that check_unique refuses width=32&width=32 too). Never throws.
+QueryParams parse_query_string(std::string_view text);
 
 // "x,y,z" -> vec3 of finite numbers; throws QueryError naming `parameter`.
 glm::vec3 parse_vec3(const std::string& parameter, const std::string& text);

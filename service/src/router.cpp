@@ -1,5 +1,6 @@
 #include "router.hpp"
 #include "api_error.hpp"
+#include "log_text.hpp"
 #include "query_params.hpp"
 #include "scene_store.hpp"
 
@@ -69,11 +70,12 @@ HttpResponse Router::run(const Route& route, const HttpRequest& request) const {
     } catch (const std::bad_alloc&) {
         return error_response(503, "out_of_memory", "out of memory; try a smaller request");
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "photonmapd: %s %s: internal error: %s\n", request.method.c_str(), request.path.c_str(),
-                     e.what());
+        std::fprintf(stderr, "photonmapd: %s %s: internal error: %s\n", log_escape(request.method, 16).c_str(),
+                     log_escape(request.path).c_str(), log_escape(e.what()).c_str());
         return error_response(500, "internal", std::string("internal error: ") + e.what());
     } catch (...) {
-        std::fprintf(stderr, "photonmapd: %s %s: unknown internal error\n", request.method.c_str(), request.path.c_str());
+        std::fprintf(stderr, "photonmapd: %s %s: unknown internal error\n", log_escape(request.method, 16).c_str(),
+                     log_escape(request.path).c_str());
         return error_response(500, "internal", "internal error");
     }
 }

@@ -58,9 +58,10 @@ std::string usage_text() {
   --cache-bytes N          byte budget for built scenes in memory, e.g. 2G (default 2G)
   --render-threads N       frames rendered at once (default 2)
   --build-threads N        photon map builds at once (default 1)
-  --http-threads N         HTTP worker threads (default 32; an idle keep-alive connection holds one)
+  --http-threads N         connections served at once (default 128); when all are busy the one
+                           waiting longest for its request head is closed to make room
   --queue-length N         frames waiting for a render worker before 429 (default 16)
-  --max-body-bytes N       largest upload, e.g. 256M (default 256M; larger: 413)
+  --max-body-bytes N       largest upload after Content-Encoding, e.g. 256M (default 64M; larger: 413)
   --max-pixels N           largest width x height (default 4194304 = 2048 x 2048)
   --max-spp N              most samples per pixel (default 1024)
   --max-photons N          most global or caustic photons per scene (default 50000000)
@@ -72,6 +73,9 @@ std::string usage_text() {
                            (for replicas behind a proxy that hashes on the scene id)
   --drain-seconds S        on SIGTERM report not-ready on /healthz and finish queued and running frames,
                            exiting when idle or after S seconds (default 0: cancel them at once)
+  --head-timeout S         a request line + headers must arrive within S seconds (default 10)
+  --cors-origin ORIGIN     allow cross-origin requests from ORIGIN (repeatable; * = any)
+  --auth-tokens FILE       require Authorization: Bearer TOKEN; FILE has one "TOKEN TENANT" per line
   --quiet                  no request log on stderr
   --help, --version
 )";
@@ -98,6 +102,9 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--request-timeout", [&](auto& f, auto& v) { c.request_timeout = parse_seconds(f, v); }},
         {"--drain-seconds", [&](auto& f, auto& v) { c.drain_seconds = parse_seconds(f, v); }},
         {"--keep-alive-timeout", [&](auto& f, auto& v) { c.keep_alive_timeout = int(parse_int(f, v, 1, 3600)); }},
+        {"--head-timeout", [&](auto& f, auto& v) { c.head_timeout = parse_seconds(f, v); }},
+        {"--cors-origin", [&](auto&, auto& v) { c.cors_origins.push_back(v); }},
+        {"--auth-tokens", [&](auto&, auto& v) { c.auth_tokens = v; }},
     };
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
@@ -137,6 +144,7 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         it->second(a, value);
     }
     if (c.request_timeout < 1.0) throw UsageError("--request-timeout: must be at least 1 second");
+    if (c.head_timeout < 0.1) throw UsageError("--head-timeout: must be at least 0.1 second");
     return true;
 }
 

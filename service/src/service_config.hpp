@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pmd {
 
@@ -18,10 +19,13 @@ struct ServiceConfig {
     std::size_t cache_bytes = std::size_t(2) << 30; // LRU budget for built scenes
     int render_threads = 2;                        // frames rendered at once (each uses the TBB pool)
     int build_threads = 1;                         // photon map builds at once
-    int http_threads = 32;                         // connections served at once (keep-alive pins one)
+    int http_threads = 128;                        // connections served at once (ConnectionPool)
     std::size_t queue_length = 16;                 // frames waiting for a render worker before 429
     double request_timeout = 120.0;                // seconds: socket reads/writes and a frame's render wait
     int keep_alive_timeout = 5;                    // seconds an idle keep-alive connection is kept
+    double head_timeout = 10.0;                    // seconds for a request line + headers, whole
+    std::vector<std::string> cors_origins;         // --cors-origin (repeatable; "*": any origin)
+    std::filesystem::path auth_tokens;             // --auth-tokens FILE; empty: no authentication
     bool log_requests = true;
     // Behind a scene-hashing proxy the replica taking an upload (POST
     // /v1/scenes hashes alike for every scene) is rarely the one that serves

@@ -7,7 +7,9 @@
 namespace pmd {
 
 struct Limits {
-    std::size_t max_body_bytes = std::size_t(256) << 20;   // --max-body-bytes
+    // --max-body-bytes; with the JSON and scene copies an upload makes while it
+    // is checked and loaded, 64 MiB keeps one request under 512 MiB resident.
+    std::size_t max_body_bytes = std::size_t(64) << 20;
     std::uint64_t max_pixels = 2048ull * 2048ull;          // --max-pixels (width x height; ~84 bytes each while rendering)
     int max_spp = 1024;                                    // --max-spp
     std::uint64_t max_photons = 50'000'000;                // --max-photons (each of global, caustic)
