@@ -15,6 +15,7 @@ add_library(photonmapd_core STATIC
   src/content_hash.cpp
   src/frame_job.cpp
   src/gltf_precheck.cpp
+  src/json_prescan.cpp
   src/log_text.cpp
   src/map_cache.cpp
   src/metrics.cpp
@@ -23,6 +24,7 @@ add_library(photonmapd_core STATIC
   src/render_queue.cpp
   src/router.cpp
   src/scene_builder.cpp
+  src/scene_loader.cpp
   src/scene_resource.cpp
   src/scene_store.cpp
   src/service_config.cpp

@@ -5,6 +5,7 @@
 
 #include <httplib.h>
 
+#include <malloc.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -234,6 +235,12 @@ struct HttpServer::Impl {
             }
         }
         handle(req, res, body);
+        if (body.capacity() >= (std::size_t(8) << 20)) {
+            // glibc keeps a freed large body in its heap (its mmap threshold
+            // grows to the largest block freed); give it back to the system.
+            std::string().swap(body);
+            malloc_trim(0);
+        }
     }
 
     bool origin_allowed(const std::string& origin) const {

@@ -86,7 +86,10 @@ int run(pmd::ServiceConfig config) {
 
     Router router(&metrics);
     std::atomic<bool> draining{false};
-    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, &draining};
+    SceneLoader loader(1, 16);
+    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, loader, &draining};
+    metrics.add_gauge("photonmap_scene_loads_total", "Uploads loaded (parsed, BVH, analysis); identical POSTs racing share one",
+                      [&] { return double(loader.loads()); });
     register_routes(router, ctx);
 
     HttpServerOptions http;
@@ -143,6 +146,7 @@ int run(pmd::ServiceConfig config) {
     server.stop();      // no new connections
     cache.shutdown();   // cancel builds; frames waiting for them answer 503
     renders.shutdown(); // cancel renders; their requests answer 503
+    loader.shutdown();  // loads in progress finish; new ones are refused
     // A signal that came before the listener was up found nothing to stop.
     while (!served) {
         server.stop();

@@ -67,6 +67,10 @@ std::string usage_text() {
   --max-photons N          most global or caustic photons per scene (default 50000000)
   --max-wait-seconds S     longest a frame waits for a build before 503 (default 60)
   --max-path-frames N      most frames in a camera path (default 10000)
+  --max-triangles N        most triangles of a scene after instancing (default 2000000; more: 422)
+  --max-json-depth N       deepest JSON nesting of an upload or path (default 128; deeper: 422/400)
+  --max-json-values N      most JSON values of an upload or path (default 1000000; more: 422/400)
+  --max-waiting-frames N   frames waiting for a build at once; more answer 503 at once (default 32)
   --request-timeout S      socket read/write timeout and longest wait for a render (default 120)
   --keep-alive-timeout S   idle keep-alive connections are closed after S seconds (default 5)
   --no-build-on-upload     store uploads without building; the first GET of the scene or a frame builds
@@ -99,6 +103,10 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--max-photons", [&](auto& f, auto& v) { c.limits.max_photons = std::uint64_t(parse_int(f, v, 0, 200'000'000)); }},
         {"--max-wait-seconds", [&](auto& f, auto& v) { c.limits.max_wait_seconds = parse_seconds(f, v); }},
         {"--max-path-frames", [&](auto& f, auto& v) { c.limits.max_path_frames = int(parse_int(f, v, 1, 1'000'000)); }},
+        {"--max-triangles", [&](auto& f, auto& v) { c.limits.max_triangles = std::uint64_t(parse_int(f, v, 1, 1ll << 25)); }},
+        {"--max-json-depth", [&](auto& f, auto& v) { c.limits.json.max_depth = std::size_t(parse_int(f, v, 1, 100000)); }},
+        {"--max-json-values", [&](auto& f, auto& v) { c.limits.json.max_values = std::size_t(parse_int(f, v, 1, 1ll << 32)); }},
+        {"--max-waiting-frames", [&](auto& f, auto& v) { c.limits.max_waiting_frames = int(parse_int(f, v, 0, 100000)); }},
         {"--request-timeout", [&](auto& f, auto& v) { c.request_timeout = parse_seconds(f, v); }},
         {"--drain-seconds", [&](auto& f, auto& v) { c.drain_seconds = parse_seconds(f, v); }},
         {"--keep-alive-timeout", [&](auto& f, auto& v) { c.keep_alive_timeout = int(parse_int(f, v, 1, 3600)); }},

@@ -1,6 +1,8 @@
 #pragma once
 // Per-request limits of photonmapd. Every one is a command-line flag; a
 // request past a limit is refused with 400 (413 for the body) naming it.
+#include "json_prescan.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -15,6 +17,11 @@ struct Limits {
     std::uint64_t max_photons = 50'000'000;                // --max-photons (each of global, caustic)
     double max_wait_seconds = 60.0;                        // --max-wait-seconds (frame waiting for a build)
     int max_path_frames = 10'000;                          // --max-path-frames
+    // --max-triangles, after instancing (the library's own cap is 2^25); the
+    // loader needs ~115 bytes per triangle, so 2M keeps a load near 250 MiB.
+    std::uint64_t max_triangles = 2'000'000;
+    JsonLimits json;                                       // --max-json-depth, --max-json-values (uploads, paths)
+    int max_waiting_frames = 32;                           // --max-waiting-frames: frames waiting for a build at once
 };
 
 } // namespace pmd

@@ -7,6 +7,7 @@
 
 #include <photonmap/error.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,9 +29,29 @@ std::string ms(double seconds) {
                        "); upload the scene again to repair it");
 }
 
+// Frames waiting for a build hold their HTTP thread (httplib 0.11 cannot
+// answer later from another thread), so at most --max-waiting-frames wait at
+// once; the others are told to come back (503 + Retry-After) without waiting.
+std::atomic<int> g_waiting_frames{0};
+
+struct WaitSlot {
+    bool held = false;
+    explicit WaitSlot(int max) {
+        held = g_waiting_frames.fetch_add(1) < max;
+        if (!held) g_waiting_frames.fetch_sub(1);
+    }
+    ~WaitSlot() {
+        if (held) g_waiting_frames.fetch_sub(1);
+    }
+};
+
 // The scene's built assets, waiting up to wait_s for a build; cache errors as API errors.
 MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s) {
     try {
+        const std::optional<CacheEntryInfo> info = ctx.cache.info(id);
+        if (info && info->status == BuildStatus::ready) return ctx.cache.acquire(id, std::chrono::milliseconds(0));
+        const WaitSlot slot(ctx.config.limits.max_waiting_frames);
+        if (!slot.held) wait_s = 0.0;
         return ctx.cache.acquire(id, std::chrono::milliseconds(std::llround(wait_s * 1000.0)));
     } catch (const NotReady& e) {
         const int retry = e.progress >= 0.5 ? 1 : 2;
@@ -39,6 +60,8 @@ MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, do
                       to_string(e.status), e.progress * 100.0);
         throw ApiError(503, "not_ready", msg, {{"Retry-After", std::to_string(retry)}});
     } catch (const BuildFailed& e) {
+        if (e.code == "cancelled" && !ctx.scenes.get(id))
+            throw ApiError(404, "not_found", "scene " + id + " was deleted while its photon maps were being built");
         // The build found scene.bin failing its content hash (the store marked it).
         if (const std::optional<StoredScene> s = ctx.scenes.get(id); s && !s->corrupt.empty())
             throw_corrupt(*s);

@@ -1,6 +1,7 @@
 // Camera paths: POST a path, GET it, GET its frames by index.
 #include "frame_handlers.hpp"
 #include "../api_error.hpp"
+#include "../json_prescan.hpp"
 
 #include <photonmap/error.hpp>
 
@@ -29,7 +30,11 @@ HttpResponse post_path(ServiceContext& ctx, const HttpRequest& req) {
         throw ApiError(415, "unsupported_media_type", "Content-Type '" + type + "': send application/json");
     nlohmann::json body;
     try {
+        prescan_json({reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size()},
+                     ctx.config.limits.json, "camera path");
         body = nlohmann::json::parse(req.body);
+    } catch (const JsonTooLarge& e) {
+        throw ApiError(400, "bad_request", e.what());
     } catch (const nlohmann::json::exception& e) {
         throw ApiError(400, "bad_request", std::string("invalid JSON: ") + e.what());
     }

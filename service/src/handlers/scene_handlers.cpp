@@ -33,26 +33,53 @@ nlohmann::json resource_of(const ServiceContext& ctx, const StoredScene& s) {
     return scene_resource(s, ctx.cache.info(s.id), ctx.cache.record(s.id));
 }
 
+bool is_json_type(const std::string& content_type) {
+    const std::string t = content_type.substr(0, content_type.find(';'));
+    return t.find("json") != std::string::npos;
+}
+
 HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
+    const Limits& limits = ctx.config.limits;
     const std::string type = req.header("content-type");
     if (!is_scene_media_type(type))
         throw ApiError(415, "unsupported_media_type",
                        "Content-Type '" + type + "': send model/gltf-binary (GLB) or model/gltf+json (glTF)");
-    // httplib enforces the limit for Content-Length bodies; this catches chunked ones.
-    if (req.body.size() > ctx.config.limits.max_body_bytes)
+    // The HTTP layer stops reading at the limit; this is a second line.
+    if (req.body.size() > limits.max_body_bytes)
         throw ApiError(413, "payload_too_large",
                        "body of " + std::to_string(req.body.size()) + " bytes exceeds the limit of " +
-                           std::to_string(ctx.config.limits.max_body_bytes) + " (--max-body-bytes)");
-    const pm::PhotonSettings settings = parse_photon_query(req.query, ctx.config.limits);
+                           std::to_string(limits.max_body_bytes) + " (--max-body-bytes)");
+    const pm::PhotonSettings settings = parse_photon_query(req.query, limits);
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size());
 
+    // Refuse what would cost too much to parse or to load (JSON shape,
+    // triangles after instancing) before the library sees it.
+    const UploadFacts facts = check_upload(bytes, limits.json);
+    if (facts.glb && is_json_type(type))
+        throw ApiError(415, "unsupported_media_type",
+                       "the body is a GLB (binary glTF) but Content-Type is '" + type +
+                           "': send it as model/gltf-binary");
+    if (facts.triangles > limits.max_triangles)
+        throw ApiError(422, "limit_exceeded",
+                       "the scene has " + std::to_string(facts.triangles) +
+                           " triangles once its meshes are instanced on their nodes; the limit is " +
+                           std::to_string(limits.max_triangles) + " (--max-triangles)");
     const std::string id = scene_id(bytes, settings);
 
     int status = 200;
     const std::optional<StoredScene> known = ctx.scenes.get(id);
     // A corrupt stored copy is rewritten from these bytes (they hash to the id).
     if (!known || !known->corrupt.empty()) {
-        const std::shared_ptr<const pm::Scene> scene = load_upload(bytes, "upload");
+        // Off the HTTP thread, once per id: identical POSTs racing share one load.
+        bool joined = false;
+        std::shared_ptr<const pm::Scene> scene;
+        try {
+            scene = ctx.loader.load(id, [bytes] { return load_upload(bytes, "upload"); }, &joined);
+        } catch (const LoaderBusy& e) {
+            throw ApiError(503, "busy", std::string(e.what()) + "; retry later", {{"Retry-After", "2"}});
+        } catch (const pm::Cancelled&) {
+            throw ApiError(503, "not_ready", "the server is shutting down", {{"Retry-After", "1"}});
+        }
         StoredScene stored;
         stored.id = id;
         stored.photon_settings = settings;

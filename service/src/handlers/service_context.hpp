@@ -6,6 +6,7 @@
 #include "../path_store.hpp"
 #include "../render_queue.hpp"
 #include "../router.hpp"
+#include "../scene_loader.hpp"
 #include "../scene_store.hpp"
 #include "../service_config.hpp"
 
@@ -20,6 +21,7 @@ struct ServiceContext {
     MapCache& cache;
     RenderQueue& renders;
     Metrics& metrics;
+    SceneLoader& loader; // uploads load here, once per id (issue 12, H4)
     // Set by main on SIGTERM with --drain-seconds: /healthz answers 503 so that
     // proxies and Kubernetes stop sending new work.
     const std::atomic<bool>* draining = nullptr;
