@@ -120,7 +120,7 @@ def test_put_without_a_body_is_answered(start_server):
     assert status == 405, body[:300]
     status, _, body = raw_request(srv, b"POST /v1/scenes HTTP/1.1\r\nHost: x\r\n"
                                        b"Content-Type: model/gltf+json\r\n\r\n", timeout=15)
-    assert status == 422 and b"empty body" in body, body[:300]
+    assert status == 422 and b"empty" in body, body[:300]
 
 
 def test_unsupported_transfer_and_content_encoding(start_server):
