@@ -104,3 +104,23 @@ TEST(QueryParams, RandomInputOnlyEverThrowsQueryError) {
 }
 
 } // namespace
+
+TEST(QueryParams, RegionIsATileOfTheFrame) {
+    const pmd::FrameQuery q = pmd::parse_frame_query({{"width", "64"}, {"height", "32"}, {"region", "16,8,48,32"}}, {});
+    ASSERT_TRUE(q.region.has_value());
+    EXPECT_EQ(q.region->x0, 16);
+    EXPECT_EQ(q.region->y1, 32);
+    EXPECT_EQ(q.region->width(), 32);
+    EXPECT_FALSE(pmd::parse_frame_query({}, {}).region.has_value());
+    for (const char* bad : {"0,0,65,32", "0,0,64,33", "5,5,5,9", "9,0,4,9", "1,2,3", "1,2,3,4,5", "-1,0,4,4", "a,0,4,4", ""})
+        EXPECT_EQ(bad_parameter({{"width", "64"}, {"height", "32"}, {"region", bad}}), "region") << bad;
+}
+
+TEST(QueryParams, PixelLimitAppliesToTheRegion) {
+    pmd::Limits limits;
+    limits.max_pixels = 1024;
+    // A 64 x 64 frame is past the limit; a 32 x 32 tile of it is not.
+    EXPECT_THROW(pmd::parse_frame_query({{"width", "64"}, {"height", "64"}}, limits), QueryError);
+    EXPECT_NO_THROW(pmd::parse_frame_query({{"width", "64"}, {"height", "64"}, {"region", "0,0,32,32"}}, limits));
+    EXPECT_THROW(pmd::parse_frame_query({{"width", "64"}, {"height", "64"}, {"region", "0,0,33,32"}}, limits), QueryError);
+}
