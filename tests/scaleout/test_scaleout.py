@@ -153,3 +153,34 @@ def test_tiles_fetched_in_parallel_assemble_the_whole_frame_bit_for_bit(cluster,
     # And through our own encoder the bytes round-trip.
     assert png_codec.decode(tiled.png())[3] == pixels
     print("tiles per replica:", tiled.by_replica())
+
+
+def test_concurrent_writers_of_one_id_on_every_replica(cluster, cornell_bytes):
+    """The same upload sent to all three replicas at once (not through the
+    proxy): every one succeeds, one copy is stored, no temporary is left."""
+    results = []
+    lock = threading.Lock()
+
+    def post(srv):
+        r = srv.post("/v1/scenes", data=cornell_bytes, params={"global_photons": 5_000, "caustic_photons": 10_000,
+                                                              "seed": 77},
+                     headers={"Content-Type": "model/gltf+json"})
+        with lock:
+            results.append(r)
+
+    threads = [threading.Thread(target=post, args=(srv,)) for srv in cluster.replicas.values() for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(60)
+    assert len(results) == 6 and all(r.status_code in (200, 202) for r in results), [r.text for r in results]
+    ids = {r.json()["id"] for r in results}
+    assert len(ids) == 1
+    sid = ids.pop()
+    scenes = cluster.data / "scenes"
+    assert [p.name for p in scenes.iterdir() if not p.name.startswith(".")] == [sid]
+    assert [p for p in scenes.rglob("*") if ".tmp-" in p.name or ".trash-" in p.name] == []
+    assert (scenes / sid / "scene.bin").read_bytes() == cornell_bytes
+    # Every replica serves it (each builds its own maps when asked directly).
+    for srv in cluster.replicas.values():
+        assert srv.get(f"/v1/scenes/{sid}/frame", params={**SMALL_FRAME, "width": 16, "height": 16}).status_code == 200
