@@ -15,6 +15,8 @@ add_library(pm_flann INTERFACE)
 target_link_libraries(pm_flann INTERFACE PkgConfig::LZ4 OpenMP::OpenMP_CXX)
 
 add_library(photonmap SHARED
+  src/cache/map_caches.cpp
+  src/cache/record_cache.cpp
   src/core/names.cpp
   src/geometry/embree_scene.cpp
   src/gltf/glb_container.cpp
@@ -42,6 +44,7 @@ add_library(photonmap SHARED
   src/photons/photon_tracer.cpp
   src/photons/radiance_estimate.cpp
   src/render/integrator.cpp
+  src/render/integrator_cache.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
   src/scene/light_sampling.cpp

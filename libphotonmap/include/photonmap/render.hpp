@@ -30,6 +30,13 @@ struct RenderOptions {
     // Only these pixels of the settings.width x settings.height frame; the
     // Frame is then region-sized. Unset: the whole frame.
     std::optional<PixelRegion> region;
+    // Read and fill the maps' world-space caches (final-gather records and
+    // caustic irradiance at caustic photons). Off: every sample gathers and
+    // estimates itself, as before the caches (for comparisons).
+    bool record_caches = true;
+    // Compute the `photons` view layer (a lookup per sample that only that
+    // view needs). Off: the frame has no photons layer.
+    bool photons_view = true;
 };
 
 // L = emitted + I1 direct + I2 specular/glossy + I3 caustics + I4 indirect

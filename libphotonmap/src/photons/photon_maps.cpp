@@ -2,6 +2,7 @@
 
 #include "photon_tracer.hpp"
 #include "radiance_estimate.hpp"
+#include "../cache/map_caches.hpp"
 #include "../core/progress_reporter.hpp"
 #include "../core/thread_arena.hpp"
 #include "../scene/scene_data.hpp"
@@ -135,6 +136,9 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
             ++st.kd_trees_built;
             st.timings.push_back({"caustic kd-tree", detail::seconds_since(t0)});
         }
+        auto t0 = Clock::now();
+        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f));
+        st.timings.push_back({"record caches", detail::seconds_since(t0)});
     });
     return std::make_shared<const PhotonMaps>(std::move(data));
 }
@@ -150,6 +154,8 @@ std::size_t PhotonMaps::bytes() const {
                     d.irradiance.capacity() * sizeof(detail::IrradiancePoint);
     for (const auto* t : {&d.global_tree, &d.caustic_tree, &d.irradiance_tree})
         if (t->has_value()) b += (*t)->bytes();
+    for (const auto* c : {&d.gather_cache, &d.caustic_cache})
+        if (*c) b += (*c)->bytes();
     return b;
 }
 

@@ -3,9 +3,11 @@
 // precomputed at global photons (Christensen 1999), so that a final-gather
 // ray costs one nearest-neighbour lookup.
 #include "kd_tree.hpp"
+#include "../cache/record_cache.hpp"
 #include "photon.hpp"
 #include <photonmap/photon_maps.hpp>
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -27,6 +29,15 @@ struct PhotonMapsData {
     std::optional<KdTree> caustic_tree;
     std::vector<IrradiancePoint> irradiance;
     std::optional<KdTree> irradiance_tree;
+    // World-space caches shared by every frame of these maps (src/cache/),
+    // filled lazily by the renderer; values depend on record index and maps only.
+    //   gather_cache: final-gathered irradiance at every kGatherRecordStride-th global photon.
+    //   caustic_cache: caustic irradiance at each caustic photon, for the
+    //   caustic_k / caustic_radius it was made for (other settings estimate per sample).
+    std::unique_ptr<RecordCache> gather_cache;
+    std::unique_ptr<RecordCache> caustic_cache;
+    int caustic_cache_k = 0;
+    double caustic_cache_radius = 0.0; // fraction of the scene diagonal, as in RenderSettings
 
     bool has_global() const { return irradiance_tree.has_value() && irradiance_tree->size() > 0; }
     bool has_caustic() const { return caustic_tree.has_value() && caustic_tree->size() > 0; }

@@ -18,9 +18,11 @@ constexpr int kBranchDepth = 2;        // camera paths split at smooth dielectri
 
 class ScopedClock {
 public:
-    ScopedClock(ComponentClock& c, ComponentClock::Slot slot)
-        : m_clock(c), m_slot(slot), m_t0(std::chrono::steady_clock::now()) {}
+    ScopedClock(ComponentClock& c, ComponentClock::Slot slot) : m_clock(c), m_slot(slot) {
+        if (c.active) m_t0 = std::chrono::steady_clock::now(); // h10: sampled timers
+    }
     ~ScopedClock() {
+        if (!m_clock.active) return;
         m_clock.seconds[m_slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - m_t0).count();
     }
 
@@ -128,9 +130,9 @@ glm::vec3 Integrator::diffuse_radiance(const Surface& s, const glm::vec3&, int d
     const glm::vec3 albedo = nominal_dst(s.params).d * (1.0f / kPi);
     glm::vec3 e(0.0f);
     if (m_plan.direct) e += direct_irradiance(s, depth == 0 ? m_settings.area_samples : 1, rng);
-    e += caustic_irradiance(s);
+    e += cached_caustic_irradiance(s); // h10 cache
     const int rays = depth <= kBranchDepth ? m_settings.gather_rays : std::max(1, m_settings.gather_rays / 4);
-    e += gather_irradiance(s, rays, rng);
+    e += cached_gather_irradiance(s, rays, rng); // h10 cache
     return albedo * e;
 }
 
@@ -200,11 +202,11 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
         }
         if (m_plan.caustic) {
             ScopedClock t(clock, ComponentClock::caustic);
-            out.caustic = albedo * caustic_irradiance(s);
+            out.caustic = albedo * cached_caustic_irradiance(s); // h10 cache
         }
         if (m_plan.indirect) {
             ScopedClock t(clock, ComponentClock::indirect);
-            out.indirect = albedo * gather_irradiance(s, m_settings.gather_rays, rng);
+            out.indirect = albedo * cached_gather_irradiance(s, m_settings.gather_rays, rng); // h10 cache
         }
     }
     if (m.is_specular() && m_plan.specular) {

@@ -18,9 +18,13 @@
 namespace pm::detail {
 
 // Per-thread CPU seconds spent in each component, for the phase breakdown.
+// Sampled: only samples the renderer marks `active` (1 in kClockEvery) read
+// the clock, since a clock read per component per sample cost ~3-5 % of a frame.
 struct ComponentClock {
     enum Slot { camera, direct, specular, caustic, indirect, photons, count };
+    static constexpr int kClockEvery = 16;
     std::array<double, count> seconds{};
+    bool active = true;
 };
 
 struct LayerSample {
@@ -35,6 +39,7 @@ struct RenderPlan {
     bool indirect = false;
     bool photons = false;
     bool emitted = false;
+    bool record_caches = false; // h10 cache: read/fill the maps' world-space caches (src/cache/)
 };
 
 class Integrator {
@@ -61,6 +66,12 @@ private:
     };
     std::optional<DiffuseEnd> follow_to_diffuse(Ray ray, Rng& rng) const;
     glm::vec3 emitted(const Surface& s) const;
+
+    // h10 cache (integrator_cache.cpp): I3 and I4 through the maps' world-space
+    // record caches when the plan allows, else the per-sample estimates above.
+    glm::vec3 cached_caustic_irradiance(const Surface& s) const;
+    glm::vec3 cached_gather_irradiance(const Surface& s, int rays, Rng& rng) const;
+    glm::vec3 gather_record(std::uint32_t index) const;
 
     const SceneData& m_scene;
     const PhotonMapsData& m_maps;

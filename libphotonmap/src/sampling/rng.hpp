@@ -16,7 +16,8 @@ inline std::uint64_t mix64(std::uint64_t z) {
 
 // Domains keep the streams of different passes apart.
 enum class RngDomain : std::uint64_t {
-    global_photons = 1, caustic_photons = 2, pixels = 3, analysis = 4, tests = 5
+    global_photons = 1, caustic_photons = 2, pixels = 3, analysis = 4, tests = 5,
+    gather_records = 6
 };
 
 // PCG32 (O'Neill): small state, good statistics, cheap to seed per path.
