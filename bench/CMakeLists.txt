@@ -11,3 +11,9 @@ if(PHOTONMAP_BUILD_TESTS)
       --out ${CMAKE_BINARY_DIR}/bench_smoke.csv)
   set_tests_properties(bench_smoke PROPERTIES LABELS "bench" TIMEOUT 600)
 endif()
+
+# Issue 10's performance benchmark (cold, cached, orbit, raw Embree / bare
+# FLANN ratios, thread scaling, bytes per photon); --json for the record.
+find_package(embree 3 REQUIRED CONFIG)
+add_executable(perf_bench perf_bench.cpp)
+target_link_libraries(perf_bench PRIVATE photonmap_internal embree pm_flann)

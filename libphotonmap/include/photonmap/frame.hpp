@@ -35,6 +35,7 @@ struct Frame {
     std::array<std::optional<Image>, kAllLayers.size()> layers;
     PhaseTimings timings;
     std::vector<std::string> warnings;
+    double mean_spp = 0.0; // camera samples per pixel taken (adaptive sampling varies it)
 
     bool has(Layer l) const { return layers[std::size_t(l)].has_value(); }
     const Image& layer(Layer l) const; // throws pm::Error when absent

@@ -39,6 +39,12 @@ struct RenderSettings {
     // few gather rays each beat few samples with many gather rays: edges and
     // the light's outline dominate the error (see README "Accuracy vs time").
     int spp = 16;
+    // Adaptive sampling: a pixel whose samples disagree (standard error of its
+    // mean above adaptive_error, in linear radiance) takes further batches of
+    // `spp` samples, up to max_spp in all. max_spp <= spp: uniform spp. The
+    // decision uses only the pixel's own samples, so images stay deterministic.
+    int max_spp = 0;
+    double adaptive_error = 0.01;
     // Final-gather rays per camera sample at the first diffuse hit.
     int gather_rays = 4;
     // Shadow rays per area light per camera sample.

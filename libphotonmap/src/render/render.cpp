@@ -23,7 +23,7 @@ namespace {
 
 constexpr int kTile = 16;
 
-detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps) {
+detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps, const RenderOptions& options) {
     const Effects& fx = scene.effects();
     const auto& md = maps.data();
     detail::RenderPlan p;
@@ -31,7 +31,8 @@ detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps) {
     p.specular = fx.specular.enabled;
     p.caustic = md.has_caustic();
     p.indirect = md.has_global();
-    p.photons = md.has_global();
+    p.photons = md.has_global() && options.photons_view;
+    p.record_caches = options.record_caches;
     p.emitted = fx.emission.enabled;
     return p;
 }
@@ -56,10 +57,11 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     validate(settings);
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
-    const detail::RenderPlan plan = make_plan(scene, maps);
+    const detail::RenderPlan plan = make_plan(scene, maps, options);
     const detail::Integrator integrator(scene.data(), maps.data(), settings, plan);
     const detail::CameraRays cameras(camera, settings.width, settings.height);
-    const int w = settings.width, spp = settings.spp;
+    const int w = settings.width, h = settings.height, spp = settings.spp;
+    const int max_spp = std::max(spp, settings.max_spp);
     // Pixels keep their whole-frame coordinates (camera ray, sample streams);
     // only where they are written depends on the region.
     const PixelRegion region = checked_region(settings, options);
@@ -79,59 +81,155 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     enable(Layer::emitted, plan.emitted);
     enable(Layer::photons, plan.photons);
 
+    // Adaptive sampling runs a second pass over the pixels the first flagged;
+    // its decision reads the first pass one pixel around each pixel, so the
+    // first pass covers the region grown by one pixel (within the frame) and
+    // a region stays bit-identical to those pixels of the whole frame.
+    const bool adaptive = max_spp > spp;
+    const PixelRegion grown = adaptive ? PixelRegion{std::max(0, region.x0 - 1), std::max(0, region.y0 - 1),
+                                                     std::min(w, region.x1 + 1), std::min(h, region.y1 + 1)}
+                                       : region;
+    const int gw = grown.width(), gh = grown.height();
     const int tiles_x = (rw + kTile - 1) / kTile, tiles_y = (rh + kTile - 1) / kTile;
-    detail::ProgressReporter reporter(options.progress, options.cancel, "render", std::uint64_t(tiles_x) * tiles_y);
+    const int tiles = tiles_x * tiles_y;
+    detail::ProgressReporter reporter(options.progress, options.cancel, "render",
+                                      std::uint64_t(tiles) * (adaptive ? 2 : 1));
     oneapi::tbb::enumerable_thread_specific<detail::ComponentClock> clocks;
     std::atomic<std::uint64_t> non_finite{0};
+    oneapi::tbb::enumerable_thread_specific<std::uint64_t> samples;
 
-    detail::run_in_arena(options.threads, [&] {
-        oneapi::tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+    // Samples [first, first + count) of a pixel, stratified among themselves.
+    struct PixelSum {
+        detail::LayerSample sum;
+        int taken = 0;
+        double mean = 0.0, m2 = 0.0; // Welford over the samples' mean channel
+    };
+    auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
+        const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+        for (int b = 0; b < count; ++b) {
+            const std::uint64_t index = pixel * std::uint64_t(max_spp) + std::uint64_t(first + b);
+            detail::Rng rng(settings.seed, detail::RngDomain::pixels, index);
+            const float jx = rng.uniform(), jy = rng.uniform();
+            const glm::vec2 j = detail::stratify(b, count, {jx, jy});
+            clock.active = index % detail::ComponentClock::kClockEvery == 0; // sampled timers
+            const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
+            ++ps.taken;
+            const glm::vec3 sum = ls.emitted + ls.direct + ls.specular + ls.caustic + ls.indirect;
+            // Last line of defence: a non-finite sample is dropped and counted, never written.
+            if (!finite(sum) || !finite(ls.photons)) {
+                ++non_finite;
+                continue;
+            }
+            ps.sum.emitted += ls.emitted;
+            ps.sum.direct += ls.direct;
+            ps.sum.specular += ls.specular;
+            ps.sum.caustic += ls.caustic;
+            ps.sum.indirect += ls.indirect;
+            ps.sum.photons += ls.photons;
+            const double v = (double(sum.x) + sum.y + sum.z) / 3.0, d = v - ps.mean;
+            ps.mean += d / double(ps.taken);
+            ps.m2 += d * (v - ps.mean);
+        }
+    };
+    auto in_region = [&](int x, int y) { return x >= region.x0 && x < region.x1 && y >= region.y0 && y < region.y1; };
+    auto out_index = [&](int x, int y) {
+        return (std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0)) * 3;
+    };
+    auto put_pixel = [&](int x, int y, const PixelSum& ps) {
+        const float inv = 1.0f / float(ps.taken);
+        const std::size_t o = out_index(x, y);
+        auto put = [&](Layer l, const glm::vec3& v) {
+            auto& img = frame.layers[std::size_t(l)];
+            if (!img) return;
+            img->rgb[o] = v.x * inv;
+            img->rgb[o + 1] = v.y * inv;
+            img->rgb[o + 2] = v.z * inv;
+        };
+        const detail::LayerSample& a = ps.sum;
+        put(Layer::combined, a.emitted + a.direct + a.specular + a.caustic + a.indirect);
+        put(Layer::direct, a.direct);
+        put(Layer::specular, a.specular);
+        put(Layer::caustic, a.caustic);
+        put(Layer::indirect, a.indirect);
+        put(Layer::emitted, a.emitted);
+        put(Layer::photons, a.photons);
+    };
+    // First pass: spp samples everywhere; the mean and its standard error
+    // are kept for the second pass's decision (a function of the first pass
+    // only, so the image does not depend on scheduling).
+    std::vector<float> pass1_mean, pass1_error;
+    std::vector<PixelSum> pass1;
+    if (adaptive) {
+        pass1_mean.resize(std::size_t(gw) * gh);
+        pass1_error.resize(std::size_t(gw) * gh);
+    }
+    auto grown_index = [&](int x, int y) { return std::size_t(y - grown.y0) * std::size_t(gw) + std::size_t(x - grown.x0); };
+    // Tiles of the region; with `rim`, a tile on the region's edge also takes
+    // the grown rim beside it.
+    auto for_tiles = [&](bool rim, auto&& body) {
+        oneapi::tbb::parallel_for(0, tiles, [&](int tile) {
             reporter.check_cancel();
             detail::enable_flush_to_zero();
-            detail::ComponentClock& clock = clocks.local();
-            const int tx = region.x0 + (tile % tiles_x) * kTile, ty = region.y0 + (tile / tiles_x) * kTile;
-            for (int y = ty; y < std::min(region.y1, ty + kTile); ++y) {
-                for (int x = tx; x < std::min(region.x1, tx + kTile); ++x) {
-                    const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
-                    detail::LayerSample acc;
-                    for (int s = 0; s < spp; ++s) {
-                        detail::Rng rng(settings.seed, detail::RngDomain::pixels, pixel * std::uint64_t(spp) + s);
-                        const float jx = rng.uniform(), jy = rng.uniform();
-                        const glm::vec2 j = detail::stratify(s, spp, {jx, jy});
-                        const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
-                        const glm::vec3 sum = ls.emitted + ls.direct + ls.specular + ls.caustic + ls.indirect;
-                        // Last line of defence: a non-finite sample is dropped and counted, never written.
-                        if (!finite(sum) || !finite(ls.photons)) {
-                            ++non_finite;
-                            continue;
-                        }
-                        acc.emitted += ls.emitted;
-                        acc.direct += ls.direct;
-                        acc.specular += ls.specular;
-                        acc.caustic += ls.caustic;
-                        acc.indirect += ls.indirect;
-                        acc.photons += ls.photons;
-                    }
-                    const float inv = 1.0f / float(spp);
-                    const std::size_t o =
-                        (std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0)) * 3;
-                    auto put = [&](Layer l, const glm::vec3& v) {
-                        auto& img = frame.layers[std::size_t(l)];
-                        if (!img) return;
-                        img->rgb[o] = v.x * inv;
-                        img->rgb[o + 1] = v.y * inv;
-                        img->rgb[o + 2] = v.z * inv;
-                    };
-                    put(Layer::combined, acc.emitted + acc.direct + acc.specular + acc.caustic + acc.indirect);
-                    put(Layer::direct, acc.direct);
-                    put(Layer::specular, acc.specular);
-                    put(Layer::caustic, acc.caustic);
-                    put(Layer::indirect, acc.indirect);
-                    put(Layer::emitted, acc.emitted);
-                    put(Layer::photons, acc.photons);
-                }
+            int x0 = region.x0 + (tile % tiles_x) * kTile, y0 = region.y0 + (tile / tiles_x) * kTile;
+            int x1 = std::min(region.x1, x0 + kTile), y1 = std::min(region.y1, y0 + kTile);
+            if (rim) {
+                if (x0 == region.x0) x0 = grown.x0;
+                if (y0 == region.y0) y0 = grown.y0;
+                if (x1 == region.x1) x1 = grown.x1;
+                if (y1 == region.y1) y1 = grown.y1;
             }
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) body(x, y);
             reporter.advance(1);
+        });
+    };
+    detail::run_in_arena(options.threads, [&] {
+        for_tiles(adaptive, [&](int x, int y) {
+            PixelSum ps;
+            sample_pixel(x, y, 0, spp, ps, clocks.local());
+            if (in_region(x, y)) {
+                samples.local() += std::uint64_t(ps.taken);
+                put_pixel(x, y, ps);
+            }
+            if (adaptive) {
+                const std::size_t i = grown_index(x, y);
+                pass1_mean[i] = float(ps.mean);
+                pass1_error[i] = ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
+            }
+        });
+        if (!adaptive) return;
+        // Second pass: a pixel whose own samples disagree, or whose 3x3
+        // neighbourhood differs from it by more than the target (an edge the
+        // first samples may have missed inside the pixel), takes max_spp - spp more.
+        const float target = float(settings.adaptive_error);
+        for_tiles(false, [&](int x, int y) {
+            const std::size_t i = grown_index(x, y);
+            bool refine = pass1_error[i] > target;
+            for (int dy = -1; dy <= 1 && !refine; ++dy)
+                for (int dx = -1; dx <= 1 && !refine; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                    refine = std::abs(pass1_mean[grown_index(nx, ny)] - pass1_mean[i]) > 4.0f * target;
+                }
+            if (!refine) return;
+            // Re-read the first pass's sums from the frame (mean x count).
+            PixelSum ps;
+            ps.taken = spp;
+            const std::size_t o = out_index(x, y);
+            auto get = [&](Layer l) {
+                const auto& img = frame.layers[std::size_t(l)];
+                if (!img) return glm::vec3(0.0f);
+                return glm::vec3(img->rgb[o], img->rgb[o + 1], img->rgb[o + 2]) * float(spp);
+            };
+            ps.sum.direct = get(Layer::direct);
+            ps.sum.specular = get(Layer::specular);
+            ps.sum.caustic = get(Layer::caustic);
+            ps.sum.indirect = get(Layer::indirect);
+            ps.sum.emitted = get(Layer::emitted);
+            ps.sum.photons = get(Layer::photons);
+            sample_pixel(x, y, spp, max_spp - spp, ps, clocks.local());
+            samples.local() += std::uint64_t(max_spp - spp);
+            put_pixel(x, y, ps);
         });
     });
     reporter.finish();
@@ -148,6 +246,9 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     for (int i = 0; i < detail::ComponentClock::count; ++i)
         if (total.seconds[i] > 0.0) frame.timings.push_back({names[i], cpu > 0.0 ? wall * total.seconds[i] / cpu : 0.0});
     frame.timings.push_back({"render total", wall});
+    std::uint64_t taken = 0;
+    for (std::uint64_t n : samples) taken += n;
+    frame.mean_spp = double(taken) / (double(rw) * double(rh));
     if (non_finite > 0)
         frame.warnings.push_back(std::to_string(non_finite.load()) + " non-finite samples dropped");
     return frame;

@@ -10,15 +10,20 @@ struct Preset {
     std::uint64_t global_photons;
     std::uint64_t caustic_photons;
     int spp;
+    int max_spp;          // adaptive: flagged pixels (edges, noisy) go up to this many
+    double adaptive_error;
     int gather_rays;
 };
 
-// Points on the measured Pareto front (README table): each step roughly
-// halves the error for a few times the time.
+// Retuned for the world-space caches and adaptive sampling (issue 10,
+// README "Performance"): indirect and caustic light come smooth from the
+// caches, so the error is in edges (the light's outline, its reflections),
+// which the second pass refines. Before: 4/16/36 uniform spp; default's
+// 512^2 frame 23.8 CPU s at RMSE 0.0265, now ~1.5 CPU s at ~0.030.
 constexpr Preset kPresets[] = {
-    {"preview", 50'000, 500'000, 4, 2},
-    {"default", 200'000, 2'000'000, 16, 4},
-    {"final", 500'000, 5'000'000, 36, 8},
+    {"preview", 50'000, 500'000, 1, 5, 0.04, 2},
+    {"default", 200'000, 2'000'000, 1, 17, 0.02, 4},
+    {"final", 500'000, 5'000'000, 4, 40, 0.01, 8},
 };
 
 } // namespace
@@ -29,6 +34,8 @@ void apply_quality(const std::string& name, PhotonSettings& photons, RenderSetti
         photons.global_photons = p.global_photons;
         photons.caustic_photons = p.caustic_photons;
         render.spp = p.spp;
+        render.max_spp = p.max_spp;
+        render.adaptive_error = p.adaptive_error;
         render.gather_rays = p.gather_rays;
         return;
     }

@@ -67,6 +67,8 @@ const std::map<std::string, Field<RenderSettings>>& render_fields() {
         {"width", number_field(&RenderSettings::width)},
         {"height", number_field(&RenderSettings::height)},
         {"spp", number_field(&RenderSettings::spp)},
+        {"max_spp", number_field(&RenderSettings::max_spp)},
+        {"adaptive_error", number_field(&RenderSettings::adaptive_error)},
         {"gather_rays", number_field(&RenderSettings::gather_rays)},
         {"area_samples", number_field(&RenderSettings::area_samples)},
         {"caustic_k", number_field(&RenderSettings::caustic_k)},

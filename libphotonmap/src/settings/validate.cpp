@@ -20,6 +20,9 @@ void validate(const RenderSettings& s) {
     if (s.width < 1 || s.width > 16384) throw SettingsError("width must be in [1, 16384]");
     if (s.height < 1 || s.height > 16384) throw SettingsError("height must be in [1, 16384]");
     if (s.spp < 1 || s.spp > 65536) throw SettingsError("spp must be in [1, 65536]");
+    if (s.max_spp < 0 || s.max_spp > 65536) throw SettingsError("max_spp must be in [0, 65536]");
+    if (!(s.adaptive_error > 0.0 && s.adaptive_error <= 1e6))
+        throw SettingsError("adaptive_error must be in (0, 1e6]");
     if (s.gather_rays < 0 || s.gather_rays > 65536) throw SettingsError("gather_rays must be in [0, 65536]");
     if (s.area_samples < 1 || s.area_samples > 4096) throw SettingsError("area_samples must be in [1, 4096]");
     if (s.caustic_k < 1 || s.caustic_k > 10000) throw SettingsError("caustic_k must be in [1, 10000]");
