@@ -19,6 +19,8 @@ FrameResult render_frame(const FrameJob& job) {
     options.cancel = job.cancel.get();
     options.threads = job.threads;
     options.region = job.region;
+    // The photons view costs a lookup per sample: only for the requests that show it.
+    options.photons_view = job.format == ImageFormat::exr || job.layer == pm::Layer::photons;
 
     auto t0 = Clock::now();
     const pm::Frame frame = pm::render(*job.assets->scene, *job.assets->maps, job.camera, job.settings, options);

@@ -260,6 +260,9 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
     if (q.render.spp > limits.max_spp)
         throw QueryError("spp", "spp: " + std::to_string(q.render.spp) + " exceeds the limit of " +
                                     std::to_string(limits.max_spp) + " (--max-spp)");
+    if (q.render.max_spp > limits.max_spp)
+        throw QueryError("max_spp", "max_spp: " + std::to_string(q.render.max_spp) + " exceeds the limit of " +
+                                        std::to_string(limits.max_spp) + " (--max-spp)");
     if (q.wait_seconds > limits.max_wait_seconds) q.wait_seconds = limits.max_wait_seconds;
     return q;
 }

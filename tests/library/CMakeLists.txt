@@ -8,6 +8,7 @@ add_executable(library_tests
   test_effects.cpp
   test_energy.cpp
   test_kd_tree.cpp
+  test_record_cache.cpp
   test_render_region.cpp
   test_russian_roulette.cpp
   test_sampling.cpp

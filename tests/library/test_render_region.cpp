@@ -33,8 +33,13 @@ Fixture& fixture() {
 
 } // namespace
 
-TEST(RenderRegion, RegionsEqualThePixelsOfTheWholeFrame) {
+class RenderRegion : public ::testing::TestWithParam<int> {};
+
+// max_spp 0: uniform spp; 6: the adaptive second pass, whose decision reads
+// the first pass around each pixel (also outside the region).
+TEST_P(RenderRegion, RegionsEqualThePixelsOfTheWholeFrame) {
     Fixture& f = fixture();
+    f.rs.max_spp = GetParam();
     const pm::Frame whole = pm::render(*f.scene, *f.maps, f.scene->camera(0), f.rs);
     for (const pm::PixelRegion r : {pm::PixelRegion{0, 0, 37, 29}, pm::PixelRegion{5, 3, 22, 20},
                                     pm::PixelRegion{36, 28, 37, 29}, pm::PixelRegion{17, 0, 37, 11}}) {
@@ -64,7 +69,9 @@ TEST(RenderRegion, RegionsEqualThePixelsOfTheWholeFrame) {
     }
 }
 
-TEST(RenderRegion, RegionOutsideTheFrameIsASettingsError) {
+INSTANTIATE_TEST_SUITE_P(Sampling, RenderRegion, ::testing::Values(0, 6));
+
+TEST(RenderRegionErrors, RegionOutsideTheFrameIsASettingsError) {
     Fixture& f = fixture();
     for (const pm::PixelRegion r : {pm::PixelRegion{0, 0, 38, 29}, pm::PixelRegion{-1, 0, 5, 5},
                                     pm::PixelRegion{5, 5, 5, 9}, pm::PixelRegion{9, 5, 4, 9}}) {
