@@ -94,7 +94,7 @@ def test_sigterm_drains_reports_not_ready_and_finishes_its_frames(cluster, corne
     srv = cluster.replicas[owner]
     result = {}
     t = threading.Thread(target=lambda: result.update(r=p.get(
-        f"/v1/scenes/{sid}/frame", params={**SMALL_FRAME, "width": 160, "height": 160, "spp": 16}, timeout=90)))
+        f"/v1/scenes/{sid}/frame", params={**SMALL_FRAME, "width": 224, "height": 224, "spp": 16}, timeout=90)))
     t.start()
     deadline = time.monotonic() + 30
     while srv.get("/healthz").json()["renders_running"] < 1:
@@ -102,8 +102,14 @@ def test_sigterm_drains_reports_not_ready_and_finishes_its_frames(cluster, corne
         time.sleep(0.01)
     srv.session.close()
     srv.proc.send_signal(signal.SIGTERM)
-    health = srv.get("/healthz")
+    # The signal is taken by photonmapd's main thread; /healthz turns 503 then,
+    # while the frame is still rendering.
+    deadline = time.monotonic() + 5
+    while (health := srv.get("/healthz")).status_code == 200:
+        assert time.monotonic() < deadline, "/healthz still 200 five seconds after SIGTERM"
+        time.sleep(0.02)
     assert health.status_code == 503 and health.json()["status"] == "draining"
+    assert t.is_alive(), "the frame finished before the drain could be observed"
     p.wait_states({owner: False})
     # New frames go elsewhere while the drained replica finishes its own.
     other = p.get(f"/v1/scenes/{sid}/frame", params=SMALL_FRAME)
