@@ -10,6 +10,7 @@ find_package(Threads REQUIRED)
 # Everything but the HTTP front end, so unit tests link it without httplib.
 add_library(photonmapd_core STATIC
   src/api_error.cpp
+  src/auth_tokens.cpp
   src/camera_path.cpp
   src/connection_pool.cpp
   src/content_hash.cpp
@@ -28,6 +29,7 @@ add_library(photonmapd_core STATIC
   src/scene_resource.cpp
   src/scene_store.cpp
   src/service_config.cpp
+  src/tenants.cpp
   src/handlers/frame_handlers.cpp
   src/handlers/ops_handlers.cpp
   src/handlers/path_handlers.cpp

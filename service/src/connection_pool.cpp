@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 
 namespace pmd {
 
@@ -16,6 +17,8 @@ struct ConnectionPool::Connection {
     bool answering = false;    // in_handler and the body read: shutdown lets it write its response
     bool killed = false;       // shut down by the watchdog, an eviction or shutdown
     bool close_after = false;
+    std::size_t head_bytes = 0; // received since the last head began
+    std::atomic<bool> refuse_reads{false};
     Clock::time_point deadline; // for the head, while !in_handler
     std::list<ConnPtr>::iterator it;
 };
@@ -64,6 +67,7 @@ void ConnectionPool::evict_one_locked() {
         if (c->in_handler || c->killed || c->fd < 0) continue;
         ::shutdown(c->fd, SHUT_RDWR);
         c->killed = true;
+        c->refuse_reads = true;
         ++m_evictions;
         return;
     }
@@ -101,6 +105,7 @@ void ConnectionPool::watchdog() {
             if (c->in_handler || c->killed || c->fd < 0 || now < c->deadline) continue;
             ::shutdown(c->fd, SHUT_RDWR);
             c->killed = true;
+            c->refuse_reads = true;
             ++m_head_timeouts;
         }
     }
@@ -116,7 +121,10 @@ void ConnectionPool::shutdown() {
         // (Shutting the reading side of a connection being answered would make
         // httplib's write refuse: it checks the socket with a peek first.)
         for (const ConnPtr& c : m_open)
-            if (c->fd >= 0 && !c->answering) ::shutdown(c->fd, SHUT_RD);
+            if (c->fd >= 0 && !c->answering) {
+                ::shutdown(c->fd, SHUT_RD);
+                c->refuse_reads = true;
+            }
     }
     m_work_cv.notify_all();
     m_watch_cv.notify_all();
@@ -133,6 +141,7 @@ ConnectionStats ConnectionPool::stats() const {
     s.busy = std::size_t(std::count_if(m_open.begin(), m_open.end(), [](const ConnPtr& c) { return c->in_handler; }));
     s.head_timeouts = m_head_timeouts;
     s.evictions = m_evictions;
+    s.head_overflows = m_head_overflows;
     return s;
 }
 
@@ -142,6 +151,23 @@ void ConnectionPool::request_started() {
     std::lock_guard lock(c->pool->m_mutex);
     c->in_handler = true;
     c->answering = false;
+}
+
+bool ConnectionPool::may_read() {
+    const Connection* c = t_connection;
+    return !c || !c->refuse_reads.load(std::memory_order_relaxed);
+}
+
+void ConnectionPool::received(std::size_t n) {
+    Connection* c = t_connection;
+    if (!c) return;
+    std::lock_guard lock(c->pool->m_mutex);
+    if (c->in_handler) return;
+    c->head_bytes += n;
+    if (c->head_bytes > c->pool->m_options.max_head_bytes && !c->refuse_reads) {
+        c->refuse_reads = true;
+        ++c->pool->m_head_overflows;
+    }
 }
 
 void ConnectionPool::body_done() {
@@ -174,9 +200,13 @@ void ConnectionPool::finish_response(Connection& c) {
         std::lock_guard lock(m_mutex);
         c.in_handler = false;
         c.answering = false;
+        c.head_bytes = 0;
         c.deadline = Clock::now() + seconds(m_options.keep_alive_s + m_options.head_timeout_s);
         close_now = c.close_after && c.fd >= 0;
-        if (m_stopping && c.fd >= 0) ::shutdown(c.fd, SHUT_RD);
+        if (m_stopping && c.fd >= 0) {
+            ::shutdown(c.fd, SHUT_RD);
+            c.refuse_reads = true;
+        }
     }
     if (!close_now) return;
     ::shutdown(c.fd, SHUT_WR);
@@ -188,10 +218,13 @@ void ConnectionPool::finish_response(Connection& c) {
         if (left <= 0) break;
         pollfd p{c.fd, POLLIN, 0};
         if (::poll(&p, 1, int(left)) <= 0) break;
-        const ssize_t n = ::recv(c.fd, buf, sizeof buf, MSG_DONTWAIT);
+        const ssize_t n = ::recvfrom(c.fd, buf, sizeof buf, MSG_DONTWAIT, nullptr, nullptr);
         if (n <= 0) break;
         drained += std::size_t(n);
     }
+    // Linux still delivers data that arrives after SHUT_RD; httplib would
+    // parse it as the next request. Its reads end here instead.
+    c.refuse_reads = true;
     ::shutdown(c.fd, SHUT_RD);
 }
 

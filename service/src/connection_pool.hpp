@@ -34,6 +34,7 @@ struct ConnectionPoolOptions {
     double head_timeout_s = 10.0;      // longest a request line + headers may take
     double keep_alive_s = 5.0;         // idle wait between requests (httplib closes after it)
     double linger_s = 1.0;             // draining an unread body before closing
+    std::size_t max_head_bytes = 64 << 10; // request line + headers (httplib 0.11 grows a line without '\n' unbounded)
 };
 
 struct ConnectionStats {
@@ -41,6 +42,7 @@ struct ConnectionStats {
     std::size_t busy = 0;          // in a handler (head complete)
     std::size_t head_timeouts = 0; // closed by the watchdog
     std::size_t evictions = 0;     // closed to make room when every thread was busy
+    std::size_t head_overflows = 0; // closed for a head longer than max_head_bytes
 };
 
 class ConnectionPool {
@@ -68,6 +70,13 @@ public:
     // the request body was left unread: close after this response (lingering)
     static void close_after_response();
 
+    // For the recv() the HTTP layer sees (http_server.cpp interposes it):
+    // false when the connection must read no more (it is closing, or its head
+    // passed max_head_bytes): recv then reports end of stream.
+    static bool may_read();
+    // Counts bytes received; a head past max_head_bytes stops further reads.
+    static void received(std::size_t n);
+
     struct Connection; // one accepted socket (public only for the thread-local pointer to it)
 
 private:
@@ -87,7 +96,7 @@ private:
     std::vector<std::thread> m_threads;
     std::size_t m_idle = 0;
     bool m_stopping = false;
-    std::size_t m_head_timeouts = 0, m_evictions = 0;
+    std::size_t m_head_timeouts = 0, m_evictions = 0, m_head_overflows = 0;
     std::thread m_watchdog;
 };
 

@@ -34,6 +34,17 @@ extern "C" int accept(int fd, struct sockaddr* addr, socklen_t* len) {
     return s;
 }
 
+// The same way, the recv() libcpp-httplib.so calls: httplib 0.11 reads a
+// request line or header byte by byte into a string that grows until '\n'
+// (a 1 GB line is 1 GB of memory), and Linux keeps delivering data after
+// shutdown(SHUT_RD). The pool counts head bytes and can make reads end.
+extern "C" ssize_t recv(int fd, void* buf, size_t n, int flags) {
+    if (!pmd::ConnectionPool::may_read()) return 0;
+    const ssize_t r = ::recvfrom(fd, buf, n, flags, nullptr, nullptr);
+    if (r > 0 && !(flags & MSG_PEEK)) pmd::ConnectionPool::received(std::size_t(r));
+    return r;
+}
+
 namespace pmd {
 
 namespace {

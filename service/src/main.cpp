@@ -2,6 +2,7 @@
 // bound address, and shuts down cleanly on SIGTERM/SIGINT: stop accepting,
 // cancel builds and renders in flight, let open requests answer, exit 0.
 #include "handlers/service_context.hpp"
+#include "auth_tokens.hpp"
 #include "http_server.hpp"
 #include "map_cache.hpp"
 #include "metrics.hpp"
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <pthread.h>
 #include <thread>
 
@@ -29,6 +31,10 @@ namespace {
 #ifndef PHOTONMAP_DEFAULT_WEB_DIR
 #define PHOTONMAP_DEFAULT_WEB_DIR ""
 #endif
+
+bool is_loopback(const std::string& host) {
+    return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
 
 std::string human_bytes(std::size_t b) {
     char buf[32];
@@ -87,7 +93,8 @@ int run(pmd::ServiceConfig config) {
     Router router(&metrics);
     std::atomic<bool> draining{false};
     SceneLoader loader(1, 16);
-    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, loader, &draining};
+    Tenants tenants(scenes, cache, config.quotas);
+    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, loader, tenants, &draining};
     metrics.add_gauge("photonmap_scene_loads_total", "Uploads loaded (parsed, BVH, analysis); identical POSTs racing share one",
                       [&] { return double(loader.loads()); });
     register_routes(router, ctx);
@@ -101,6 +108,19 @@ int run(pmd::ServiceConfig config) {
     http.keep_alive_timeout_s = config.keep_alive_timeout;
     http.head_timeout_s = config.head_timeout;
     http.cors_origins = config.cors_origins;
+    std::optional<AuthTokens> tokens;
+    if (!config.auth_tokens.empty()) {
+        tokens = AuthTokens::load(config.auth_tokens);
+        http.authenticate = [&tokens](const std::string& token) { return tokens->tenant(token); };
+        std::fprintf(stderr, "photonmapd: %zu bearer token(s) from %s; every request but /healthz needs one\n",
+                     tokens->size(), config.auth_tokens.string().c_str());
+    } else if (!is_loopback(config.host)) {
+        std::fprintf(stderr,
+                     "photonmapd: WARNING: listening on %s without --auth-tokens: ANYONE who can reach this\n"
+                     "photonmapd: WARNING: address can upload, render and delete every scene. Give tokens, or\n"
+                     "photonmapd: WARNING: bind 127.0.0.1 behind a proxy that authenticates (service/README.md).\n",
+                     config.host.c_str());
+    }
     http.web_dir = config.web_dir;
     if (config.log_requests) {
         static std::mutex log_mutex;
@@ -114,6 +134,8 @@ int run(pmd::ServiceConfig config) {
                       [&] { return double(server.connection_stats().open); });
     metrics.add_gauge("photonmap_http_head_timeouts_total", "Connections closed for not sending a request head in time",
                       [&] { return double(server.connection_stats().head_timeouts); });
+    metrics.add_gauge("photonmap_http_head_overflows_total", "Connections closed for a request head over 64 KiB",
+                      [&] { return double(server.connection_stats().head_overflows); });
     metrics.add_gauge("photonmap_http_evictions_total", "Connections waiting for a head closed to make room",
                       [&] { return double(server.connection_stats().evictions); });
     const int port = server.bind();

@@ -80,6 +80,10 @@ std::string usage_text() {
   --head-timeout S         a request line + headers must arrive within S seconds (default 10)
   --cors-origin ORIGIN     allow cross-origin requests from ORIGIN (repeatable; * = any)
   --auth-tokens FILE       require Authorization: Bearer TOKEN; FILE has one "TOKEN TENANT" per line
+  --quota-scenes N         scenes a tenant may store (default 1000; more: 429)
+  --quota-bytes N          upload bytes a tenant may store, e.g. 4G (default 4G; more: 429)
+  --quota-builds N         builds a tenant may have queued or running (default 8; more: 429)
+  --quota-frames-per-second R  frames a tenant may ask per second (default 0 = unlimited; more: 429)
   --quiet                  no request log on stderr
   --help, --version
 )";
@@ -113,6 +117,10 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--head-timeout", [&](auto& f, auto& v) { c.head_timeout = parse_seconds(f, v); }},
         {"--cors-origin", [&](auto&, auto& v) { c.cors_origins.push_back(v); }},
         {"--auth-tokens", [&](auto&, auto& v) { c.auth_tokens = v; }},
+        {"--quota-scenes", [&](auto& f, auto& v) { c.quotas.scenes = std::size_t(parse_int(f, v, 0, 1ll << 40)); }},
+        {"--quota-bytes", [&](auto& f, auto& v) { c.quotas.bytes = parse_bytes(f, v); }},
+        {"--quota-builds", [&](auto& f, auto& v) { c.quotas.builds = std::size_t(parse_int(f, v, 0, 1ll << 20)); }},
+        {"--quota-frames-per-second", [&](auto& f, auto& v) { c.quotas.frames_per_second = parse_seconds(f, v); }},
     };
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];

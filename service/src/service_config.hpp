@@ -2,6 +2,7 @@
 // Everything photonmapd is configured with, all from the command line, with
 // the defaults in one place.
 #include "service_limits.hpp"
+#include "tenants.hpp"
 
 #include <cstddef>
 #include <filesystem>
@@ -26,6 +27,7 @@ struct ServiceConfig {
     double head_timeout = 10.0;                    // seconds for a request line + headers, whole
     std::vector<std::string> cors_origins;         // --cors-origin (repeatable; "*": any origin)
     std::filesystem::path auth_tokens;             // --auth-tokens FILE; empty: no authentication
+    TenantQuotas quotas;                           // --quota-* (per tenant; one tenant without tokens)
     bool log_requests = true;
     // Behind a scene-hashing proxy the replica taking an upload (POST
     // /v1/scenes hashes alike for every scene) is rarely the one that serves

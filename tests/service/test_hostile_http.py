@@ -268,3 +268,28 @@ def test_http_layer_errors_have_their_own_code(start_server):
     assert b'"uri_too_long"' in body and b"8192" in body, body
     status, _, body = raw_request(srv, b"GARBAGE\r\n\r\n")
     assert status == 400 and b"malformed request" in body, body
+
+
+@pytest.mark.time_limit(60)
+def test_endless_request_line_is_cut_at_the_head_limit(start_server):
+    """httplib 0.11 grows a line without '\\n' without bound: 200 MB of it stays 200 MB
+    unless the head is limited (64 KiB)."""
+    srv = start_server()
+    s = connect(srv, timeout=30)
+    sent = 0
+    try:
+        s.sendall(b"GET /")
+        block = b"a" * MiB
+        while sent < 200 * MiB:
+            s.sendall(block)
+            sent += MiB
+    except OSError:
+        pass
+    finally:
+        s.close()
+    peak = peak_rss(srv)
+    print(f"request line of {sent / MiB:.0f} MiB sent before the server closed: peak RSS {peak / MiB:.1f} MiB")
+    assert sent < 200 * MiB, "the server kept reading"
+    assert peak < SMALL_BUDGET
+    assert srv.metric("photonmap_http_head_overflows_total") >= 1
+    assert srv.healthy()

@@ -172,8 +172,9 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
 
 void register_frame_routes(Router& router, ServiceContext& ctx) {
     router.add("GET", "/v1/scenes/{id}/frame", [&ctx](const HttpRequest& req) {
-        const StoredScene stored = require_scene(ctx, req.param("id"));
+        const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
         const FrameQuery query = parse_frame_query(req.query, ctx.config.limits, true);
+        ctx.tenants.take_frame(req.tenant);
         return serve_frame(ctx, stored, query, std::nullopt);
     });
 }

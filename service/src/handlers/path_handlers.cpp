@@ -24,7 +24,7 @@ std::shared_ptr<const CameraPath> require_path(ServiceContext& ctx, const std::s
 }
 
 HttpResponse post_path(ServiceContext& ctx, const HttpRequest& req) {
-    const StoredScene stored = require_scene(ctx, req.param("id"));
+    const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
     const std::string type = req.header("content-type");
     if (!type.empty() && type.rfind("application/json", 0) != 0)
         throw ApiError(415, "unsupported_media_type", "Content-Type '" + type + "': send application/json");
@@ -52,7 +52,7 @@ HttpResponse post_path(ServiceContext& ctx, const HttpRequest& req) {
 }
 
 HttpResponse path_frame(ServiceContext& ctx, const HttpRequest& req) {
-    const StoredScene stored = require_scene(ctx, req.param("id"));
+    const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
     const std::shared_ptr<const CameraPath> path = require_path(ctx, stored.id, req.param("pid"));
     const std::string& text = req.param("i");
     std::size_t i = 0;
@@ -63,6 +63,7 @@ HttpResponse path_frame(ServiceContext& ctx, const HttpRequest& req) {
         throw ApiError(404, "not_found", "frame " + text + " out of range (the path has " +
                                              std::to_string(path->poses.size()) + " frames)");
     const FrameQuery query = parse_frame_query(req.query, ctx.config.limits, false);
+    ctx.tenants.take_frame(req.tenant);
     return serve_frame(ctx, stored, query, path->poses[i].camera());
 }
 
@@ -71,7 +72,7 @@ HttpResponse path_frame(ServiceContext& ctx, const HttpRequest& req) {
 void register_path_routes(Router& router, ServiceContext& ctx) {
     router.add("POST", "/v1/scenes/{id}/paths", [&ctx](const HttpRequest& req) { return post_path(ctx, req); });
     router.add("GET", "/v1/scenes/{id}/paths/{pid}", [&ctx](const HttpRequest& req) {
-        const StoredScene stored = require_scene(ctx, req.param("id"));
+        const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
         const auto path = require_path(ctx, stored.id, req.param("pid"));
         return json_response(200, path_json(stored.id, req.param("pid"), *path).dump());
     });

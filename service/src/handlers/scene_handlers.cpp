@@ -68,6 +68,11 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
 
     int status = 200;
     const std::optional<StoredScene> known = ctx.scenes.get(id);
+    // Quotas of the caller (stored once for all tenants, counted for each).
+    const bool new_for_tenant = !known || !ctx.tenants.owns(id, req.tenant);
+    const std::optional<CacheEntryInfo> entry = ctx.cache.info(id);
+    const bool queues_build = ctx.config.build_on_upload && (!entry || entry->status == BuildStatus::failed);
+    ctx.tenants.check_upload(req.tenant, bytes.size(), new_for_tenant, queues_build);
     // A corrupt stored copy is rewritten from these bytes (they hash to the id).
     if (!known || !known->corrupt.empty()) {
         // Off the HTTP thread, once per id: identical POSTs racing share one load.
@@ -98,6 +103,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     }
     const std::optional<StoredScene> stored = ctx.scenes.get(id);
     if (!stored) throw ApiError(409, "conflict", "scene " + id + " was deleted while being uploaded");
+    ctx.tenants.add_owner(id, req.tenant);
     HttpResponse r = json_response(status, resource_of(ctx, *stored).dump());
     r.header("Location", "/v1/scenes/" + id);
     return r;
@@ -105,8 +111,9 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
 
 } // namespace
 
-StoredScene require_scene(const ServiceContext& ctx, const std::string& id) {
+StoredScene require_scene(ServiceContext& ctx, const std::string& id, const std::string& tenant) {
     std::optional<StoredScene> s = is_valid_id(id) ? ctx.scenes.get(id) : std::nullopt;
+    if (s && !ctx.tenants.owns(id, tenant)) throw ApiError(404, "not_found", "no scene with id '" + id + "'");
     if (!s) {
         if (is_valid_id(id)) ctx.cache.erase(id); // maps of a scene another replica deleted
         throw ApiError(404, "not_found", "no scene with id '" + id + "'");
@@ -117,9 +124,9 @@ StoredScene require_scene(const ServiceContext& ctx, const std::string& id) {
 void register_scene_routes(Router& router, ServiceContext& ctx) {
     router.add("POST", "/v1/scenes", [&ctx](const HttpRequest& req) { return post_scene(ctx, req); });
 
-    router.add("GET", "/v1/scenes", [&ctx](const HttpRequest&) {
+    router.add("GET", "/v1/scenes", [&ctx](const HttpRequest& req) {
         nlohmann::json list = nlohmann::json::array();
-        for (const StoredScene& s : ctx.scenes.list()) list.push_back(resource_of(ctx, s));
+        for (const StoredScene& s : ctx.tenants.visible(req.tenant)) list.push_back(resource_of(ctx, s));
         return json_response(200, nlohmann::json{{"scenes", list}}.dump());
     });
 
@@ -127,18 +134,20 @@ void register_scene_routes(Router& router, ServiceContext& ctx) {
     // restart are rebuilt in the background, so a client polling for "ready"
     // gets there. The listing above only reports.
     router.add("GET", "/v1/scenes/{id}", [&ctx](const HttpRequest& req) {
-        const StoredScene stored = require_scene(ctx, req.param("id"));
+        const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
         if (stored.corrupt.empty() && !ctx.cache.info(stored.id)) ctx.cache.ensure(stored.id);
         return json_response(200, resource_of(ctx, stored).dump());
     });
 
     router.add("DELETE", "/v1/scenes/{id}", [&ctx](const HttpRequest& req) {
-        const std::string id = require_scene(ctx, req.param("id")).id;
+        const std::string id = require_scene(ctx, req.param("id"), req.tenant).id;
+        HttpResponse r;
+        r.status = 204;
+        // Other tenants that uploaded the same bytes keep the scene.
+        if (!ctx.tenants.remove_owner(id, req.tenant)) return r;
         ctx.scenes.remove(id);
         ctx.cache.erase(id); // renders in flight keep their own hold on the maps
         ctx.paths.forget_scene(id);
-        HttpResponse r;
-        r.status = 204;
         return r;
     });
 }

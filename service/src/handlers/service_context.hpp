@@ -8,6 +8,7 @@
 #include "../router.hpp"
 #include "../scene_loader.hpp"
 #include "../scene_store.hpp"
+#include "../tenants.hpp"
 #include "../service_config.hpp"
 
 #include <atomic>
@@ -22,6 +23,7 @@ struct ServiceContext {
     RenderQueue& renders;
     Metrics& metrics;
     SceneLoader& loader; // uploads load here, once per id (issue 12, H4)
+    Tenants& tenants;    // who sees which scene, quotas (issue 12)
     // Set by main on SIGTERM with --drain-seconds: /healthz answers 503 so that
     // proxies and Kubernetes stop sending new work.
     const std::atomic<bool>* draining = nullptr;
@@ -40,7 +42,7 @@ inline void register_routes(Router& router, ServiceContext& ctx) {
     register_ops_routes(router, ctx);
 }
 
-// The stored scene or a 404 ApiError.
-StoredScene require_scene(const ServiceContext& ctx, const std::string& id);
+// The stored scene or a 404 ApiError (also when `tenant` does not own it).
+StoredScene require_scene(ServiceContext& ctx, const std::string& id, const std::string& tenant);
 
 } // namespace pmd
