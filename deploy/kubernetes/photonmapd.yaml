@@ -41,10 +41,10 @@ spec:
             - --port=8080
             - --data-dir=/var/lib/photonmap
             # Memory: the cache budget plus what frames in flight hold
-            # (docs/scale-out.md, measured on the Cornell box: 14.5 MB per scene
-            # at quality=preview, 47 MB at default; ~84 bytes per pixel of a
+            # (docs/scale-out.md, measured on the Cornell box: 15.8 MB per scene
+            # at quality=preview, 53 MB at default; ~84 bytes per pixel of a
             # frame rendering: 2 x 2048² frames ~ 0.7 GB). 1.5 GiB of cache
-            # holds ~32 default-quality Cornell-sized scenes.
+            # holds ~29 default-quality Cornell-sized scenes.
             - --cache-bytes=1536M
             - --render-threads=2
             - --queue-length=16
