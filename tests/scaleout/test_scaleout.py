@@ -4,6 +4,7 @@ sharing one data directory, on loopback."""
 from __future__ import annotations
 
 import hashlib
+import io
 import signal
 import threading
 import time
@@ -152,6 +153,11 @@ def test_tiles_fetched_in_parallel_assemble_the_whole_frame_bit_for_bit(cluster,
     whole = p.get(f"/v1/scenes/{sid}/frame", params={**settings, "width": 96, "height": 80})
     assert whole.status_code == 200, whole.text
     w, h, c, pixels = png_codec.decode(whole.content)
+    try:  # photonmapd's PNG (stb, any row filter) decoded independently, where Pillow exists
+        from PIL import Image
+        assert Image.open(io.BytesIO(whole.content)).convert("RGB" if c == 3 else "RGBA").tobytes() == pixels
+    except ImportError:
+        pass
     tiled = render_tiled(Client(p.url), sid, width=96, height=80, tile=32, workers=6, **settings)
     assert (tiled.width, tiled.height, tiled.channels) == (w, h, c)
     assert tiled.pixels == pixels, "the assembled tiles differ from the whole frame"
