@@ -25,6 +25,8 @@ add_library(photonmap SHARED
   src/gltf/gltf_image_check.cpp
   src/gltf/gltf_loader.cpp
   src/gltf/gltf_parser_input.cpp
+  src/gltf/gltf_tangents.cpp
+  src/gltf/gltf_textures.cpp
   src/gltf/gltf_uri.cpp
   src/gltf/gltf_validate_animations.cpp
   src/gltf/gltf_validate_materials.cpp
@@ -53,6 +55,7 @@ add_library(photonmap SHARED
   src/settings/quality.cpp
   src/settings/settings_json.cpp
   src/settings/validate.cpp
+  src/shading/texture.cpp
 )
 add_library(photonmap::photonmap ALIAS photonmap)
 set_target_properties(photonmap PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

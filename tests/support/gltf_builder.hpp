@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -25,6 +26,7 @@ public:
         m_doc["scene"] = 0;
         for (const char* k : {"nodes", "meshes", "materials", "accessors", "bufferViews", "cameras"})
             m_doc[k] = nlohmann::json::array();
+        for (const char* k : {"images", "samplers", "textures"}) m_doc[k] = nlohmann::json::array();
     }
 
     // Lambertian (the conventions' metallic 0, roughness 1, specularFactor 0).
@@ -75,6 +77,49 @@ public:
     // Quad a, b, c, d (CCW seen from the front).
     void quad(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d, int material) {
         mesh({a, b, c, d}, {0, 1, 2, 0, 2, 3}, material);
+    }
+
+    // Triangles with any further attributes ("TEXCOORD_0" -> accessor index, ...).
+    void mesh_with(const std::vector<glm::vec3>& positions, const std::vector<std::uint32_t>& indices, int material,
+                   nlohmann::json attributes) {
+        attributes["POSITION"] = vec3_accessor(positions, true);
+        const int idx = index_accessor(indices);
+        m_doc["meshes"].push_back(
+            {{"primitives", {{{"attributes", attributes}, {"indices", idx}, {"material", material}}}}});
+        add_node({{"mesh", int(m_doc["meshes"].size()) - 1}});
+    }
+    // Accessors for attributes: float VEC2 / VEC3 / VEC4, or normalised unsigned bytes.
+    int float_accessor(const std::vector<float>& v, int components) {
+        static const char* types[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
+        m_doc["accessors"].push_back({{"bufferView", view(v.data(), v.size() * 4)}, {"componentType", 5126},
+                                      {"count", v.size() / std::size_t(components)}, {"type", types[components]}});
+        return int(m_doc["accessors"].size()) - 1;
+    }
+    int unorm8_accessor(const std::vector<std::uint8_t>& v, int components) {
+        static const char* types[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
+        // Vertex attribute elements are 4-byte aligned: pad each element.
+        const std::size_t stride = (std::size_t(components) + 3) / 4 * 4;
+        std::vector<std::uint8_t> padded(v.size() / std::size_t(components) * stride, 0);
+        for (std::size_t i = 0; i < v.size(); ++i)
+            padded[i / std::size_t(components) * stride + i % std::size_t(components)] = v[i];
+        const int bv = view(padded.data(), padded.size());
+        if (stride != std::size_t(components)) m_doc["bufferViews"][bv]["byteStride"] = stride;
+        m_doc["accessors"].push_back({{"bufferView", bv}, {"componentType", 5121}, {"normalized", true},
+                                      {"count", v.size() / std::size_t(components)}, {"type", types[components]}});
+        return int(m_doc["accessors"].size()) - 1;
+    }
+
+    // An image embedded as a PNG (8 or 16 bits per channel, RGBA, row 0 at the
+    // top) and a texture using it with `sampler` (a glTF sampler object).
+    int png_texture(int width, int height, const std::vector<std::uint16_t>& rgba, int bits,
+                    nlohmann::json sampler = nlohmann::json::object()) {
+        const std::vector<unsigned char> png = encode_png(width, height, rgba, bits);
+        const int bv = view(png.data(), png.size());
+        m_doc["images"].push_back({{"bufferView", bv}, {"mimeType", "image/png"}});
+        m_doc["samplers"].push_back(std::move(sampler));
+        m_doc["textures"].push_back({{"source", int(m_doc["images"].size()) - 1},
+                                     {"sampler", int(m_doc["samplers"].size()) - 1}});
+        return int(m_doc["textures"].size()) - 1;
     }
 
     // Axis-aligned box with faces pointing inwards (a closed room) or outwards.
@@ -139,6 +184,14 @@ public:
                   {"rotation", {rotation[0], rotation[1], rotation[2], rotation[3]}}});
     }
 
+    // An orthographic camera (frame 2 ymag high) at eye looking along -Z after `rotation`.
+    void ortho_camera(glm::vec3 eye, std::array<float, 4> rotation, float ymag) {
+        m_doc["cameras"].push_back({{"type", "orthographic"},
+                                    {"orthographic", {{"xmag", ymag}, {"ymag", ymag}, {"znear", 0.0}, {"zfar", 100.0}}}});
+        add_node({{"camera", int(m_doc["cameras"].size()) - 1}, {"translation", {eye.x, eye.y, eye.z}},
+                  {"rotation", {rotation[0], rotation[1], rotation[2], rotation[3]}}});
+    }
+
     std::string json() const {
         nlohmann::json doc = m_doc;
         doc["buffers"] = {{{"byteLength", m_bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(m_bin)}}};
@@ -146,7 +199,8 @@ public:
             doc["extensions"]["KHR_lights_punctual"]["lights"] = m_lights;
         }
         doc["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
-                                 "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"};
+                                 "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
+                                 "KHR_texture_transform"};
         // glTF arrays must not be empty (a scene without cameras has no "cameras").
         for (auto it = doc.begin(); it != doc.end();) it = it->is_array() && it->empty() ? doc.erase(it) : std::next(it);
         return doc.dump();
@@ -200,6 +254,56 @@ private:
                                       {"count", idx.size()}, {"type", "SCALAR"}});
         return int(m_doc["accessors"].size()) - 1;
     }
+    // PNG with stored (uncompressed) deflate blocks: enough for test images,
+    // and it can write 16-bit channels.
+    static std::vector<unsigned char> encode_png(int w, int h, const std::vector<std::uint16_t>& rgba, int bits) {
+        std::vector<unsigned char> raw;
+        for (int y = 0; y < h; ++y) {
+            raw.push_back(0); // filter: none
+            for (int x = 0; x < w * 4; ++x) {
+                const std::uint16_t v = rgba[std::size_t(y) * std::size_t(w) * 4 + std::size_t(x)];
+                if (bits == 16) raw.push_back(std::uint8_t(v >> 8));
+                raw.push_back(std::uint8_t(v & 0xff));
+            }
+        }
+        std::vector<unsigned char> z = {0x78, 0x01};
+        for (std::size_t i = 0; i < raw.size() || i == 0; i += 65535) {
+            const std::size_t n = std::min<std::size_t>(65535, raw.size() - i);
+            z.push_back(i + n >= raw.size() ? 1 : 0);
+            z.insert(z.end(), {std::uint8_t(n & 0xff), std::uint8_t(n >> 8), std::uint8_t(~n & 0xff),
+                               std::uint8_t((~n >> 8) & 0xff)});
+            z.insert(z.end(), raw.begin() + std::ptrdiff_t(i), raw.begin() + std::ptrdiff_t(i + n));
+            if (n == 0) break;
+        }
+        std::uint32_t a = 1, b = 0;
+        for (const unsigned char c : raw) a = (a + c) % 65521, b = (b + a) % 65521;
+        put32(z, (b << 16) | a);
+        std::vector<unsigned char> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+        std::vector<unsigned char> ihdr;
+        put32(ihdr, std::uint32_t(w));
+        put32(ihdr, std::uint32_t(h));
+        ihdr.insert(ihdr.end(), {std::uint8_t(bits), 6, 0, 0, 0}); // RGBA
+        chunk(out, "IHDR", ihdr);
+        chunk(out, "IDAT", z);
+        chunk(out, "IEND", {});
+        return out;
+    }
+    static void put32(std::vector<unsigned char>& v, std::uint32_t x) {
+        v.insert(v.end(), {std::uint8_t(x >> 24), std::uint8_t(x >> 16), std::uint8_t(x >> 8), std::uint8_t(x)});
+    }
+    static void chunk(std::vector<unsigned char>& out, const char* type, const std::vector<unsigned char>& data) {
+        put32(out, std::uint32_t(data.size()));
+        std::vector<unsigned char> body(type, type + 4);
+        body.insert(body.end(), data.begin(), data.end());
+        std::uint32_t crc = 0xffffffffu;
+        for (const unsigned char c : body) {
+            crc ^= c;
+            for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+        out.insert(out.end(), body.begin(), body.end());
+        put32(out, ~crc);
+    }
+
     static std::string base64(const std::vector<unsigned char>& in) {
         static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
         std::string out;

@@ -1,6 +1,7 @@
 #include "embree_scene.hpp"
 
 #include "../scene/scene_data.hpp"
+#include "../shading/surface_attributes.hpp"
 #include <photonmap/error.hpp>
 
 #include <embree3/rtcore.h>
@@ -9,6 +10,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -35,12 +37,49 @@ bool on_memory(void* user, ssize_t bytes, bool /*post*/) {
     return true;
 }
 
+struct FilterData {
+    const SceneData* scene = nullptr;
+    std::uint32_t mesh = 0;
+};
+
+// A uniform number per (ray, triangle): the same ray meets the same triangle
+// with the same answer, different rays decorrelate (BLEND coverage).
+float ray_hash(float ox, float oy, float oz, float dx, float dy, float dz, unsigned prim) {
+    std::uint32_t h = prim * 0x9E3779B9u;
+    for (const float f : {ox, oy, oz, dx, dy, dz}) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &f, 4);
+        h ^= bits + 0x9E3779B9u + (h << 6) + (h >> 2);
+        h *= 0x85EBCA6Bu;
+        h ^= h >> 13;
+    }
+    h *= 0xC2B2AE35u;
+    h ^= h >> 16;
+    return float(h >> 8) * (1.0f / 16777216.0f);
+}
+
+// Alpha cut-outs for both closest-hit and occlusion queries: a rejected
+// candidate is skipped and traversal continues behind it.
+void alpha_filter(const RTCFilterFunctionNArguments* args) {
+    const auto* data = static_cast<const FilterData*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+        const glm::vec2 bary(RTCHitN_u(args->hit, args->N, i), RTCHitN_v(args->hit, args->N, i));
+        const float u = ray_hash(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
+                                 RTCRayN_org_z(args->ray, args->N, i), RTCRayN_dir_x(args->ray, args->N, i),
+                                 RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i), prim);
+        if (passes_through(*data->scene, data->mesh, prim, bary, u)) args->valid[i] = 0;
+    }
+}
+
 } // namespace
 
 struct EmbreeScene::Impl {
     DeviceState state;
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    std::vector<FilterData> filters; // one per mesh, referenced by Embree as user data
 };
 
 void enable_flush_to_zero() {
@@ -48,7 +87,11 @@ void enable_flush_to_zero() {
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
-EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes) : m_impl(std::make_unique<Impl>()) {
+EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes) : EmbreeScene(meshes, nullptr) {}
+
+EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes, const SceneData* scene)
+    : m_impl(std::make_unique<Impl>()) {
+    m_impl->filters.resize(meshes.size());
     m_impl->device = rtcNewDevice("verbose=0");
     if (!m_impl->device) throw Error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(m_impl->device, on_error, &m_impl->state);
@@ -66,6 +109,13 @@ EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes) : m_impl(std::
         rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                    mesh.indices.data(), 0, 3 * sizeof(std::uint32_t),
                                    mesh.triangle_count());
+        if (scene && mesh.material < scene->material_textures.size() &&
+            scene->material_textures[mesh.material].alpha_mode != AlphaMode::opaque) {
+            m_impl->filters[i] = {scene, std::uint32_t(i)};
+            rtcSetGeometryUserData(geom, &m_impl->filters[i]);
+            rtcSetGeometryIntersectFilterFunction(geom, alpha_filter);
+            rtcSetGeometryOccludedFilterFunction(geom, alpha_filter);
+        }
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(m_impl->scene, geom, unsigned(i));
         rtcReleaseGeometry(geom);

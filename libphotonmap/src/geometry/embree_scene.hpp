@@ -12,11 +12,15 @@
 namespace pm::detail {
 
 struct TriangleMesh;
+struct SceneData;
 
 class EmbreeScene {
 public:
     // The meshes must outlive this object: Embree shares their buffers.
     explicit EmbreeScene(const std::vector<TriangleMesh>& meshes);
+    // With `scene` (which must outlive this object), meshes whose material is
+    // alpha MASK or BLEND get a hit filter: holes let every query through.
+    EmbreeScene(const std::vector<TriangleMesh>& meshes, const SceneData* scene);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;

@@ -149,6 +149,26 @@ std::vector<glm::vec3> read_vec3_accessor(const tinygltf::Model& model, int acce
     return out;
 }
 
+std::vector<float> read_attribute_accessor(const tinygltf::Model& model, int accessor, int& components,
+                                           const std::string& where) {
+    if (accessor < 0 || std::size_t(accessor) >= model.accessors.size())
+        throw SceneError(where + ": accessor " + std::to_string(accessor) + " out of range (" +
+                         std::to_string(model.accessors.size()) + " accessors)");
+    const tinygltf::Accessor& acc = model.accessors[std::size_t(accessor)];
+    if (acc.type != TINYGLTF_TYPE_VEC2 && acc.type != TINYGLTF_TYPE_VEC3 && acc.type != TINYGLTF_TYPE_VEC4)
+        throw SceneError(where + ": accessor " + std::to_string(accessor) + " must be VEC2, VEC3 or VEC4");
+    components = tinygltf::GetNumComponentsInType(std::uint32_t(acc.type));
+    const std::vector<double> raw = read_accessor(model, accessor, acc.type, where);
+    std::vector<float> out(raw.size());
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+        out[i] = float(raw[i]);
+        if (!std::isfinite(out[i]))
+            throw SceneError(where + ": accessor " + std::to_string(accessor) + " element " +
+                             std::to_string(i / std::size_t(components)) + " is not finite");
+    }
+    return out;
+}
+
 std::vector<std::uint32_t> read_index_accessor(const tinygltf::Model& model, int accessor, const std::string& where) {
     if (accessor >= 0 && std::size_t(accessor) < model.accessors.size()) {
         const int ct = model.accessors[std::size_t(accessor)].componentType;

@@ -1,6 +1,8 @@
 #include "gltf_loader.hpp"
 
 #include "gltf_accessor.hpp"
+#include "gltf_tangents.hpp"
+#include "gltf_textures.hpp"
 #include "gltf_validation.hpp"
 #include "material_mapping.hpp"
 #include <photonmap/error.hpp>
@@ -57,7 +59,7 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
     return false;
 }
 
-// Textures are ignored (README): skip decoding, keep the image slot empty.
+// Images never reach tinygltf (the validator hands their bytes to GltfTextures).
 bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                 void*) {
     return true;
@@ -123,7 +125,8 @@ glm::mat4 local_transform(const tinygltf::Node& node, const std::string& where) 
 
 class Builder {
 public:
-    Builder(const tinygltf::Model& model, SceneData& out) : m_model(model), m_out(out) {}
+    Builder(const tinygltf::Model& model, const PreparedGltf& prepared, SceneData& out)
+        : m_model(model), m_out(out), m_textures(model, prepared.images, prepared.image_mime, out) {}
 
     void run() {
         check_extensions();
@@ -153,12 +156,6 @@ private:
         for (const std::string& ext : m_model.extensionsRequired)
             if (!kSupportedExtensions.count(ext))
                 throw SceneError("required extension " + ext + " is not supported");
-        bool has_texture = false;
-        for (const auto& mat : m_model.materials)
-            has_texture |= mat.pbrMetallicRoughness.baseColorTexture.index >= 0 || mat.emissiveTexture.index >= 0 ||
-                           mat.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0 ||
-                           mat.normalTexture.index >= 0;
-        if (has_texture) m_out.warnings.push_back("textures are ignored; factors only");
     }
 
     void map_materials() {
@@ -195,12 +192,15 @@ private:
             }
             if (in.ior == 0.0f) in.ior = 1.0f; // KHR_materials_ior: 0 is the "no refraction" special value
             m_out.materials.push_back(map_gltf_material(in, where, m_out.warnings));
+            m_out.material_textures.push_back(m_textures.material(src, where));
+            widen_nominal_for_textures(m_out.materials.back(), m_out.material_textures.back());
         }
         // The glTF default material, for primitives without one.
         GltfMaterialInput fallback;
         fallback.name = "glTF default";
         m_default_material = std::uint32_t(m_out.materials.size());
         m_out.materials.push_back(map_gltf_material(fallback, "default material", m_out.warnings));
+        m_out.material_textures.emplace_back();
     }
 
     void visit(int index, const glm::mat4& parent, std::vector<bool>& on_path, int depth) {
@@ -309,8 +309,54 @@ private:
                 if (dropped > 0) throw SceneError(where + ": every triangle is degenerate (zero area)");
                 continue;
             }
+            read_surface_attributes(prim, world, flip_winding, positions.size(), where, out);
             out.positions.push_back(glm::vec3(0.0f)); // padding Embree may read
             m_out.meshes.push_back(std::move(out));
+        }
+    }
+
+    // TEXCOORD_0/1, COLOR_0 and TANGENT (or generated tangents when a normal
+    // texture needs them); each must have one element per vertex.
+    void read_surface_attributes(const tinygltf::Primitive& prim, const glm::mat4& world, bool flip_winding,
+                                 std::size_t vertices, const std::string& where, TriangleMesh& out) {
+        auto attribute = [&](const char* name, std::initializer_list<int> widths, int& width) -> std::vector<float> {
+            const auto it = prim.attributes.find(name);
+            if (it == prim.attributes.end()) return {};
+            std::vector<float> v = read_attribute_accessor(m_model, it->second, width, where + " " + name);
+            if (std::find(widths.begin(), widths.end(), width) == widths.end() ||
+                v.size() != vertices * std::size_t(width)) {
+                m_out.warnings.push_back(where + ": " + name + " accessor " + std::to_string(it->second) +
+                                         " has the wrong type or count; ignored");
+                return {};
+            }
+            return v;
+        };
+        int w = 0;
+        for (int set = 0; set < 2; ++set) {
+            const std::vector<float> uv = attribute(set == 0 ? "TEXCOORD_0" : "TEXCOORD_1", {2}, w);
+            auto& dst = set == 0 ? out.uv0 : out.uv1;
+            for (std::size_t i = 0; i + 1 < uv.size(); i += 2) dst.emplace_back(uv[i], uv[i + 1]);
+        }
+        if (const std::vector<float> c = attribute("COLOR_0", {3, 4}, w); !c.empty()) {
+            for (std::size_t i = 0; i < vertices; ++i)
+                out.colors.emplace_back(c[i * w], c[i * w + 1], c[i * w + 2], w == 4 ? c[i * w + 3] : 1.0f);
+        }
+        const bool wants_tangents = m_out.material_textures[out.material].normal.valid();
+        if (const std::vector<float> t = attribute("TANGENT", {4}, w); !t.empty() && wants_tangents) {
+            const glm::mat3 m(world);
+            for (std::size_t i = 0; i < vertices; ++i) {
+                const glm::vec3 v = m * glm::vec3(t[4 * i], t[4 * i + 1], t[4 * i + 2]);
+                const float len = glm::length(v);
+                // A mirroring transform flips cross(n, t): the sign keeps the bitangent.
+                const float sign = (t[4 * i + 3] < 0.0f ? -1.0f : 1.0f) * (flip_winding ? -1.0f : 1.0f);
+                out.tangents.emplace_back(len > 1e-20f ? v / len : glm::vec3(0.0f), sign);
+            }
+        }
+        if (wants_tangents && out.tangents.empty()) {
+            const int set = m_out.material_textures[out.material].normal.texcoord;
+            const auto& uv = set == 0 ? out.uv0 : out.uv1;
+            if (!uv.empty()) out.tangents = generate_tangents(out.positions, out.normals, uv, out.indices);
+            else m_out.warnings.push_back(where + ": normalTexture without TEXCOORD_" + std::to_string(set) + "; ignored");
         }
     }
 
@@ -334,12 +380,18 @@ private:
             throw SceneError(where + ": camera " + std::to_string(index) + " out of range (" +
                              std::to_string(m_model.cameras.size()) + " cameras)");
         const tinygltf::Camera& cam = m_model.cameras[std::size_t(index)];
-        if (cam.type != "perspective") {
-            m_out.warnings.push_back(where + ": camera " + std::to_string(index) + " is " + cam.type +
-                                     "; only perspective cameras are used");
+        const bool ortho = cam.type == "orthographic";
+        if (!ortho && cam.type != "perspective") {
+            m_out.warnings.push_back(where + ": camera " + std::to_string(index) + " is of unknown type '" +
+                                     cam.type + "'; ignored");
             return;
         }
-        const float yfov = float(cam.perspective.yfov);
+        const float ymag = ortho ? float(std::abs(cam.orthographic.ymag)) : 0.0f;
+        if (ortho && !(ymag > 0.0f && std::isfinite(ymag)))
+            throw SceneError(where + ": camera " + std::to_string(index) + " orthographic ymag " +
+                             std::to_string(ymag) + " must be positive");
+        // look_at wants a field of view; an orthographic camera keeps the default one unused.
+        const float yfov = ortho ? 0.8f : float(cam.perspective.yfov);
         if (!(yfov > 0.0f && yfov < 3.14159f))
             throw SceneError(where + ": camera " + std::to_string(index) + " yfov " + std::to_string(yfov) +
                              " outside (0, pi)");
@@ -348,6 +400,7 @@ private:
         const glm::vec3 up(world * glm::vec4(0, 1, 0, 0));
         try {
             Camera c = Camera::look_at(eye, eye + fwd, up, yfov);
+            c.ymag = ymag;
             c.name = cam.name;
             m_out.cameras.push_back(c);
         } catch (const Error& e) {
@@ -394,6 +447,7 @@ private:
 
     const tinygltf::Model& m_model;
     SceneData& m_out;
+    GltfTextures m_textures;
     std::uint32_t m_default_material = 0;
 };
 
@@ -431,7 +485,7 @@ std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const
     data->source = source;
     data->warnings = std::move(prepared.warnings);
     try {
-        Builder(model, *data).run();
+        Builder(model, prepared, *data).run();
     } catch (const SceneError& e) {
         throw SceneError(source + ": " + e.what());
     }

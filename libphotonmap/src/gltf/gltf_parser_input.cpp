@@ -78,7 +78,11 @@ PreparedGltf make_parser_input(Context& ctx, Json doc) {
             out.resources.emplace(name, std::move(bytes));
         }
     }
-    // Textures are ignored: no image data is needed, nor animations.
+    // Images travel as bytes beside the document (decoded by the loader);
+    // animations are not used.
+    out.images = std::move(ctx.image_bytes);
+    out.image_mime = std::move(ctx.image_mime);
+    out.image_mime.resize(out.images.size());
     doc.erase("images");
     doc.erase("animations");
     if (Json* accessors = member(doc, "accessors"))

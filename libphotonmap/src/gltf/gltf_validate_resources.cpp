@@ -358,6 +358,9 @@ void check_image_object(Context& ctx, std::size_t index, const Json& obj, const 
     }
     if (mime.empty()) mime = uri_media_type;
     ctx.image_mime[index] = mime;
+    // Kept for the loader, which decodes the images the materials use.
+    if (have_bytes) ctx.image_bytes[index] = owned.empty() ? std::vector<unsigned char>(bytes.begin(), bytes.end())
+                                                           : std::move(owned);
     static const std::pair<const char*, const char*> needs_extension[] = {
         {"image/webp", "EXT_texture_webp"}, {"image/ktx2", "KHR_texture_basisu"}, {"image/avif", "EXT_texture_avif"}};
     for (const auto& [type, extension] : needs_extension)
@@ -441,6 +444,7 @@ void check_accessors(Context& ctx) {
 
 void check_images(Context& ctx, const ResourceAccess& access) {
     ctx.image_mime.assign(ctx.size("images"), std::string());
+    ctx.image_bytes.assign(ctx.size("images"), {});
     for (std::size_t i = 0; i < ctx.image_mime.size(); ++i)
         if (const Json* obj = ctx.item("images", i)) check_image_object(ctx, i, *obj, child_path("images", i), access);
 }

@@ -8,7 +8,8 @@
 //
 // The result is the document rewritten for the parser: every buffer names an
 // in-memory resource (so tinygltf never touches the file system), images are
-// dropped (textures are ignored) and primitives whose geometry has no data
+// handed over as encoded bytes (the loader decodes them, tinygltf does not)
+// and primitives whose geometry has no data
 // are emptied with a warning. This file and its .cpp files do not use
 // tinygltf.
 #include <filesystem>
@@ -31,6 +32,8 @@ struct PreparedGltf {
     std::string json;                                             // the document to parse
     std::map<std::string, std::vector<unsigned char>> resources;  // synthetic uri -> bytes
     std::vector<std::string> warnings;                            // non-fatal findings
+    std::vector<std::vector<unsigned char>> images;               // encoded bytes per images[i] (may be empty)
+    std::vector<std::string> image_mime;                          // per images[i]
 };
 
 // Throws SceneError "<source>: <json path>: <what>" (followed by up to a few

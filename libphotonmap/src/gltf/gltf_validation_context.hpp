@@ -150,6 +150,7 @@ struct Context {
     std::vector<BufferViewInfo> views;
     std::vector<AccessorInfo> accessors;
     std::vector<std::string> image_mime; // declared, else recognized, MIME type per image
+    std::vector<std::vector<unsigned char>> image_bytes; // encoded data per image (empty when unavailable)
     std::vector<PrimitiveInfo> primitives;
     std::vector<std::int64_t> mesh_targets; // morph targets per mesh, -1 when unknown
     std::vector<char> mesh_skinned;         // some primitive has JOINTS_0

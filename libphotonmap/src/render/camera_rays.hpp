@@ -7,22 +7,32 @@
 
 namespace pm::detail {
 
-// Pinhole camera: maps a film position (pixels, row 0 at the top) to a ray.
+// Pinhole or orthographic camera: maps a film position (pixels, row 0 at the
+// top) to a ray, with the pixel's footprint as a ray cone.
 class CameraRays {
 public:
     CameraRays(const Camera& c, int width, int height)
         : m_eye(c.eye), m_forward(c.forward), m_up(c.up), m_right(glm::normalize(glm::cross(c.forward, c.up))),
-          m_tan(std::tan(0.5f * c.yfov)), m_aspect(float(width) / float(height)), m_w(float(width)),
-          m_h(float(height)) {}
+          m_ortho(c.ymag > 0.0f), m_tan(m_ortho ? c.ymag : std::tan(0.5f * c.yfov)),
+          m_aspect(float(width) / float(height)), m_w(float(width)), m_h(float(height)) {}
 
     Ray ray(float x, float y) const {
         const float sx = (2.0f * x / m_w - 1.0f) * m_tan * m_aspect;
         const float sy = (1.0f - 2.0f * y / m_h) * m_tan;
-        return Ray{m_eye, glm::normalize(m_forward + sx * m_right + sy * m_up)};
+        Ray r;
+        if (m_ortho) {
+            r = Ray{m_eye + sx * m_right + sy * m_up, m_forward};
+            r.cone_width = 2.0f * m_tan / m_h; // one pixel, constant with distance
+        } else {
+            r = Ray{m_eye, glm::normalize(m_forward + sx * m_right + sy * m_up)};
+            r.cone_spread = 2.0f * m_tan / m_h; // one pixel's angle at the centre
+        }
+        return r;
     }
 
 private:
     glm::vec3 m_eye, m_forward, m_up, m_right;
+    bool m_ortho;
     float m_tan, m_aspect, m_w, m_h;
 };
 

@@ -128,11 +128,14 @@ void finalize_scene(SceneData& d) {
     if (d.lights.empty()) d.warnings.push_back("the scene has no lights: every image will be black");
     if (d.cameras.empty()) d.cameras.push_back(default_camera(d.bounds));
 
-    d.bvh = std::make_unique<EmbreeScene>(d.meshes);
+    d.material_textures.resize(d.materials.size()); // scenes built in code have no texture bindings
+    d.bvh = std::make_unique<EmbreeScene>(d.meshes, &d);
     d.bytes = d.bvh->bytes();
     for (const TriangleMesh& m : d.meshes)
         d.bytes += m.positions.size() * sizeof(glm::vec3) + m.normals.size() * sizeof(glm::vec3) +
-                   m.indices.size() * sizeof(std::uint32_t);
+                   m.indices.size() * sizeof(std::uint32_t) + (m.uv0.size() + m.uv1.size()) * sizeof(glm::vec2) +
+                   (m.colors.size() + m.tangents.size()) * sizeof(glm::vec4);
+    for (const Texture& t : d.textures) d.bytes += t.bytes();
     d.effects = analyse_effects(d);
 }
 

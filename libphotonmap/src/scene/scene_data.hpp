@@ -3,6 +3,7 @@
 // materials, lights (with their samplers), cameras, bounds and the BVH.
 #include "../geometry/embree_scene.hpp"
 #include "../sampling/distribution.hpp"
+#include "../shading/texture.hpp"
 #include <photonmap/scene.hpp>
 
 #include <glm/vec3.hpp>
@@ -17,6 +18,10 @@ struct TriangleMesh {
     std::string name;               // "mesh 3 primitive 0 (node 'floor')"
     std::vector<glm::vec3> positions; // world space; one spare element pads for Embree
     std::vector<glm::vec3> normals;   // world space, unit, one per vertex
+    // Optional per-vertex attributes (empty when absent), one per vertex.
+    std::vector<glm::vec2> uv0, uv1;  // TEXCOORD_0, TEXCOORD_1
+    std::vector<glm::vec4> colors;    // COLOR_0 as linear RGBA (vec3 colours get alpha 1)
+    std::vector<glm::vec4> tangents;  // world-space xyz + bitangent sign w (TANGENT, or generated)
     std::vector<std::uint32_t> indices; // 3 per triangle
     std::uint32_t material = 0;
     std::size_t triangle_count() const { return indices.size() / 3; }
@@ -33,6 +38,8 @@ struct SceneData {
     std::string source;
     std::vector<TriangleMesh> meshes;
     std::vector<Material> materials;
+    std::vector<MaterialTextures> material_textures; // parallel to materials
+    std::vector<Texture> textures;                   // decoded (texture, colour space) pairs
     std::vector<Light> lights;
     std::vector<AreaLightSampler> area_samplers; // parallel to lights (empty for non-area)
     std::vector<Camera> cameras;

@@ -2,6 +2,7 @@
 // What a ray hit: position, normals and material, with the geometric normal
 // kept apart from the interpolated shading normal.
 #include "shading_params.hpp"
+#include "surface_textures.hpp"
 #include "../geometry/ray.hpp"
 #include "../scene/scene_data.hpp"
 
@@ -45,8 +46,9 @@ inline Surface make_surface(const SceneData& scene, const Ray& ray, const Hit& h
     }
     s.front = glm::dot(ray.dir, s.ng) < 0.0f;
     s.material = &scene.materials[mesh.material];
-    // Factors only for now; textures and vertex colours multiply in here.
     s.params = params_from_factors(*s.material);
+    // Textures and vertex colours multiply the factors; the normal map bends ns.
+    s.ns = apply_surface_textures(scene, mesh, ray, hit, s.ng, s.ns, s.params);
     return s;
 }
 

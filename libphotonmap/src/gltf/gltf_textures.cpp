@@ -1,0 +1,216 @@
+#include "gltf_textures.hpp"
+
+#include "../shading/nominal_dst.hpp"
+
+#include <tiny_gltf.h>
+
+#include <stb_image.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+namespace pm::detail {
+
+namespace {
+
+// Past this many texels an image is not decoded (its factor alone applies):
+// 16 bytes per texel plus the pyramid would be over a gigabyte.
+constexpr long long kMaxTexels = 1ll << 26;
+
+const tinygltf::Value* member(const tinygltf::Value& obj, const char* key) {
+    if (!obj.IsObject() || !obj.Has(key)) return nullptr;
+    return &obj.Get(key);
+}
+
+double number_or(const tinygltf::Value* v, double fallback) {
+    return v && v->IsNumber() ? v->GetNumberAsDouble() : fallback;
+}
+
+glm::vec2 vec2_or(const tinygltf::Value* v, glm::vec2 fallback) {
+    if (!v || !v->IsArray() || v->ArrayLen() < 2) return fallback;
+    return {float(number_or(&v->Get(0), fallback.x)), float(number_or(&v->Get(1), fallback.y))};
+}
+
+Wrap wrap_mode(int gl) {
+    if (gl == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return Wrap::clamp;
+    if (gl == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return Wrap::mirror;
+    return Wrap::repeat;
+}
+
+TextureSampler sampler_of(const tinygltf::Model& model, int index) {
+    TextureSampler s;
+    if (index < 0 || std::size_t(index) >= model.samplers.size()) return s;
+    const tinygltf::Sampler& src = model.samplers[std::size_t(index)];
+    s.wrap_s = wrap_mode(src.wrapS);
+    s.wrap_t = wrap_mode(src.wrapT);
+    s.nearest_mag = src.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    const int min = src.minFilter;
+    s.nearest_min = min == TINYGLTF_TEXTURE_FILTER_NEAREST || min == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST ||
+                    min == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR;
+    s.mipmaps = !(min == TINYGLTF_TEXTURE_FILTER_NEAREST || min == TINYGLTF_TEXTURE_FILTER_LINEAR);
+    return s;
+}
+
+struct StbFree {
+    void operator()(void* p) const { stbi_image_free(p); }
+};
+
+// RGBA in [0, 1] from PNG/JPEG bytes, or an empty vector with `why` set.
+std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int& w, int& h, std::string& why) {
+    if (bytes.empty()) {
+        why = "no image data";
+        return {};
+    }
+    if (bytes.size() > std::size_t(INT32_MAX)) {
+        why = "image data larger than 2 GiB";
+        return {};
+    }
+    const int len = int(bytes.size());
+    int comp = 0;
+    if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp)) {
+        why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
+        return {};
+    }
+    if (w <= 0 || h <= 0 || (long long)w * h > kMaxTexels) {
+        why = std::to_string(w) + "x" + std::to_string(h) + " texels is more than the limit of " +
+              std::to_string(kMaxTexels);
+        return {};
+    }
+    std::vector<glm::vec4> out(std::size_t(w) * std::size_t(h));
+    if (stbi_is_16_bit_from_memory(bytes.data(), len)) {
+        std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(bytes.data(), len, &w, &h, &comp, 4));
+        if (!px) {
+            why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
+            return {};
+        }
+        for (std::size_t i = 0; i < out.size(); ++i)
+            for (int c = 0; c < 4; ++c) out[i][c] = float(px.get()[4 * i + std::size_t(c)]) / 65535.0f;
+    } else {
+        std::unique_ptr<stbi_uc, StbFree> px(stbi_load_from_memory(bytes.data(), len, &w, &h, &comp, 4));
+        if (!px) {
+            why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
+            return {};
+        }
+        for (std::size_t i = 0; i < out.size(); ++i)
+            for (int c = 0; c < 4; ++c) out[i][c] = float(px.get()[4 * i + std::size_t(c)]) / 255.0f;
+    }
+    return out;
+}
+
+} // namespace
+
+void widen_nominal_for_textures(Material& m, const MaterialTextures& t) {
+    if (!t.metallic_roughness.valid() && !t.transmission.valid()) return;
+    const ShadingParams base = params_from_factors(m);
+    for (const float metallic : {0.0f, base.metallic})
+        for (const float transmission : {0.0f, base.transmission}) {
+            ShadingParams p = base;
+            p.metallic = t.metallic_roughness.valid() ? metallic : base.metallic;
+            p.transmission = t.transmission.valid() ? transmission : base.transmission;
+            const Material::Nominal n = nominal_dst(p);
+            m.nominal.d = glm::max(m.nominal.d, n.d);
+            m.nominal.s = glm::max(m.nominal.s, n.s);
+            m.nominal.t = glm::max(m.nominal.t, n.t);
+        }
+}
+
+GltfTextures::GltfTextures(const tinygltf::Model& model, const std::vector<std::vector<unsigned char>>& images,
+                           const std::vector<std::string>& mime, SceneData& out)
+    : m_model(model), m_images(images), m_mime(mime), m_out(out) {}
+
+int GltfTextures::decoded(int texture, bool srgb, const std::string& where) {
+    const auto key = std::make_pair(texture, srgb);
+    if (const auto it = m_cache.find(key); it != m_cache.end()) return it->second;
+    int& slot = m_cache[key];
+    slot = -1;
+    const std::string tw = where + ": texture " + std::to_string(texture);
+    if (texture < 0 || std::size_t(texture) >= m_model.textures.size()) {
+        m_out.warnings.push_back(tw + " out of range; ignored");
+        return -1;
+    }
+    const tinygltf::Texture& tex = m_model.textures[std::size_t(texture)];
+    const int source = tex.source;
+    if (source < 0 || std::size_t(source) >= m_images.size()) {
+        // KHR_texture_basisu / EXT_texture_webp name their image in an extension.
+        m_out.warnings.push_back(tw + ": no PNG/JPEG source (KTX2, WebP and AVIF are not decoded); factor only");
+        return -1;
+    }
+    const std::string iw = tw + ": images[" + std::to_string(source) + "]";
+    const std::string& type = source < int(m_mime.size()) ? m_mime[std::size_t(source)] : std::string();
+    if (!type.empty() && type != "image/png" && type != "image/jpeg") {
+        m_out.warnings.push_back(iw + ": " + type + " is not decoded (PNG and JPEG are); factor only");
+        return -1;
+    }
+    int w = 0, h = 0;
+    std::string why;
+    std::vector<glm::vec4> texels = decode(m_images[std::size_t(source)], w, h, why);
+    if (texels.empty()) {
+        m_out.warnings.push_back(iw + ": " + why + "; factor only");
+        return -1;
+    }
+    m_out.textures.emplace_back(w, h, std::move(texels), srgb, sampler_of(m_model, tex.sampler));
+    slot = int(m_out.textures.size() - 1);
+    return slot;
+}
+
+TextureRef GltfTextures::ref(int texture, int texcoord, const void* extensions, bool srgb, const std::string& where) {
+    TextureRef r;
+    if (texture < 0) return r;
+    r.texture = decoded(texture, srgb, where);
+    r.texcoord = texcoord;
+    const auto& ext = *static_cast<const tinygltf::ExtensionMap*>(extensions);
+    if (const auto it = ext.find("KHR_texture_transform"); it != ext.end()) {
+        const tinygltf::Value& t = it->second;
+        r.transform = texture_transform(vec2_or(member(t, "offset"), glm::vec2(0.0f)),
+                                        float(number_or(member(t, "rotation"), 0.0)),
+                                        vec2_or(member(t, "scale"), glm::vec2(1.0f)));
+        if (const tinygltf::Value* tc = member(t, "texCoord"); tc && tc->IsNumber()) r.texcoord = int(tc->GetNumberAsDouble());
+    }
+    if (r.texcoord < 0 || r.texcoord > 1) {
+        m_out.warnings.push_back(where + ": TEXCOORD_" + std::to_string(r.texcoord) +
+                                 " is not supported (0 and 1 are); texture ignored");
+        r.texture = -1;
+    }
+    return r;
+}
+
+MaterialTextures GltfTextures::material(const tinygltf::Material& src, const std::string& where) {
+    MaterialTextures m;
+    const auto& pbr = src.pbrMetallicRoughness;
+    m.base_alpha = pbr.baseColorFactor.size() >= 4 ? float(pbr.baseColorFactor[3]) : 1.0f;
+    m.base_color = ref(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord, &pbr.baseColorTexture.extensions,
+                       true, where + " baseColorTexture");
+    m.metallic_roughness = ref(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                               &pbr.metallicRoughnessTexture.extensions, false, where + " metallicRoughnessTexture");
+    m.normal = ref(src.normalTexture.index, src.normalTexture.texCoord, &src.normalTexture.extensions, false,
+                   where + " normalTexture");
+    m.normal.scale = float(src.normalTexture.scale);
+    m.emissive = ref(src.emissiveTexture.index, src.emissiveTexture.texCoord, &src.emissiveTexture.extensions, true,
+                     where + " emissiveTexture");
+    // Extension textures are plain JSON values inside the material's extensions.
+    auto ext_ref = [&](const char* extension, const char* key, bool srgb) {
+        const auto it = src.extensions.find(extension);
+        if (it == src.extensions.end()) return TextureRef{};
+        const tinygltf::Value* info = member(it->second, key);
+        if (!info || !info->IsObject()) return TextureRef{};
+        tinygltf::ExtensionMap nested;
+        if (const tinygltf::Value* e = member(*info, "extensions"); e && e->IsObject())
+            for (const std::string& k : e->Keys()) nested[k] = e->Get(k);
+        return ref(int(number_or(member(*info, "index"), -1.0)), int(number_or(member(*info, "texCoord"), 0.0)),
+                   &nested, srgb, where + " " + extension + "." + key);
+    };
+    m.transmission = ext_ref("KHR_materials_transmission", "transmissionTexture", false);
+    m.specular = ext_ref("KHR_materials_specular", "specularTexture", false);
+    m.specular_color = ext_ref("KHR_materials_specular", "specularColorTexture", true);
+    if (src.alphaMode == "MASK") {
+        m.alpha_mode = AlphaMode::mask;
+        m.alpha_cutoff = float(src.alphaCutoff);
+    } else if (src.alphaMode == "BLEND") {
+        m.alpha_mode = AlphaMode::blend;
+    }
+    // occlusionTexture is deliberately not read: global illumination computes occlusion (README).
+    return m;
+}
+
+} // namespace pm::detail
