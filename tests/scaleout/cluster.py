@@ -11,6 +11,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -45,7 +46,8 @@ class HAProxy:
         self.workdir = Path(workdir)
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
-        self.socket = self.workdir / f"haproxy-{self.port}.sock"
+        # Unix socket paths are limited to 107 bytes: keep it short, not under workdir.
+        self.socket = Path(tempfile.mkdtemp(prefix="pmh-")) / "s"
         self.cfg = self.workdir / f"haproxy-{self.port}.cfg"
         self.cfg.write_text(haproxy_config(servers))
         self.log = open(self.workdir / f"haproxy-{self.port}.log", "ab")
@@ -104,6 +106,7 @@ class HAProxy:
                 self.proc.kill()
                 self.proc.wait(timeout=10)
         self.log.close()
+        shutil.rmtree(self.socket.parent, ignore_errors=True)
 
 
 class Cluster:
