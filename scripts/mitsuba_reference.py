@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Makes an independent reference for one of our glTF scenes with Mitsuba 3:
-two independent halves (seeds 1 and 2, --spp each), their mean as
+two independent halves (odd and even seeds, --pairs runs of --spp each), their mean as
 reference.exr (+ reference.png, sRGB, clamped), and the residual noise of
 that mean measured from the halves: RMSE(mean - truth) ~ RMSE(a - b) / 2.
 Optionally a cheaper render with a second dielectric model (--sensitivity)
@@ -9,8 +9,8 @@ not matter (scenes/cornell-plastic/README.md). Writes reference.json with
 everything measured. Halves already rendered are reused (resumable).
 
   nice -n 19 scripts/mitsuba_reference.py scenes/cornell-plastic/cornell-plastic.gltf \\
-      --spp 512 --out-dir scenes/cornell-plastic --work /tmp/cornell-plastic-ref \\
-      --sensitivity roughplastic:256:256"""
+      --spp 512 --pairs 2 --out-dir scenes/cornell-plastic --work /tmp/cornell-plastic-ref \\
+      --sensitivity principled:256:256"""
 import argparse
 import json
 import os
@@ -48,7 +48,8 @@ def load_or_render(path, meta_path, **kw):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene")
-    ap.add_argument("--spp", type=int, required=True, help="samples per pixel of each half")
+    ap.add_argument("--spp", type=int, required=True, help="samples per pixel of each run")
+    ap.add_argument("--pairs", type=int, default=1, help="runs per half (seeds 1..2 pairs); more pairs add to the halves")
     ap.add_argument("--width", type=int, default=512)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--dielectric-model", default="lambert_spec")
@@ -61,14 +62,17 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     common = dict(gltf=a.scene, spp=a.spp, width=a.width, threads=a.threads, dielectric_model=a.dielectric_model,
                   workdir=str(work))
-    halves = [load_or_render(work / f"half{s}.exr", work / f"half{s}.json", seed=s, **common) for s in (1, 2)]
-    (ia, ma), (ib, mb) = halves
+    # Half A = seeds 1, 3, 5, ...; half B = seeds 2, 4, 6, ...: independent, equal spp.
+    runs = [load_or_render(work / f"half{s}.exr", work / f"half{s}.json", seed=s, **common)
+            for s in range(1, 2 * a.pairs + 1)]
+    ia = sum(img for img, _ in runs[0::2]) / a.pairs
+    ib = sum(img for img, _ in runs[1::2]) / a.pairs
     ref = 0.5 * (ia + ib)
     write_exr(out / "reference.exr", ref)
     mi.Bitmap(srgb8(ref)).write(str(out / "reference.png"))
     summary = {"renderer": f"Mitsuba {mi.__version__} scalar_rgb, path tracer (NEE + MIS), max_depth 33",
-               "dielectric_model": a.dielectric_model, "spp_total": 2 * a.spp, "width": a.width,
-               "wall_s": [ma["wall_s"], mb["wall_s"]], "cpu_s": [ma["cpu_s"], mb["cpu_s"]],
+               "dielectric_model": a.dielectric_model, "spp_total": 2 * a.pairs * a.spp, "width": a.width,
+               "wall_s": [m["wall_s"] for _, m in runs], "cpu_s": [m["cpu_s"] for _, m in runs],
                "rmse_between_halves": rmse(ia, ib), "residual_rmse": rmse(ia, ib) / 2,
                "mean_rgb": [float(x) for x in ref.mean(axis=(0, 1))], "load": os.getloadavg()}
     if a.sensitivity:
