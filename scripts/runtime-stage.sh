@@ -4,7 +4,8 @@
 #   1. install the runtime package list (docker/runtime-packages.txt);
 #   2. `cmake --install` the build into a staging root (DESTDIR), prefix
 #      /opt/photonmap as in the image;
-#   3. check the installed binaries resolve every library, libphotonmap.so from
+#   3. check the installed binaries resolve every library, each system one from
+#      a package of the runtime list, libphotonmap.so from
 #      the staging root through their RPATH ($ORIGIN/../lib), with no
 #      LD_LIBRARY_PATH;
 #   4. start photonmapd from there as an unprivileged user (nobody when run
@@ -47,6 +48,25 @@ for exe in "$ROOT/bin/photonmapd" "$ROOT/bin/photonmap"; do
   if grep -q "not found" <<<"$deps"; then fail "$exe: $(grep 'not found' <<<"$deps")"; fi
   grep -q "libphotonmap.so.* => $ROOT/bin/../lib/" <<<"$deps" || fail "$exe does not load libphotonmap.so from the staging root"
 done
+# Every library they load from the system belongs to a package of the runtime
+# list (here the -dev packages are installed too, so ldd alone would not show
+# a package missing from the list).
+owner_of() {
+  local f
+  for f in "$1" "$(readlink -f "$1")"; do
+    for g in "$f" "/usr$f" "${f#/usr}"; do
+      dpkg -S "$g" 2>/dev/null | head -1 | cut -d: -f1 && return 0
+    done
+  done
+  return 1
+}
+if command -v dpkg >/dev/null; then
+  for lib in $(env -i ldd "$ROOT/bin/photonmapd" "$ROOT/bin/photonmap" | awk '/=> \//{print $3}' | sort -u); do
+    case "$lib" in "$ROOT"/*) continue ;; esac
+    pkg=$(owner_of "$lib") || fail "no Debian package owns $lib"
+    grep -qx "$pkg" docker/runtime-packages.txt || fail "$lib comes from $pkg, which docker/runtime-packages.txt lacks"
+  done
+fi
 say "binaries resolve their libraries from the staging root and the runtime packages"
 
 DATA="$STAGE/var/lib/photonmap"
