@@ -3,7 +3,7 @@
 //
 //   accuracy_vs_time --scene S.gltf --reference R.exr [--regions regions.json]
 //                    [--grid full|smoke|effects] [--seeds N] [--width N]
-//                    [--out results.csv] [--append] [--sweeps a,b] [--threads N]
+//                    [--out results.csv] [--append] [--sweeps a,b] [--configs a,b] [--threads N]
 // --smoke = --grid smoke --width 128 --seeds 2, and exits non-zero unless the
 // error falls as photons grow.
 #include "bench_grid.hpp"
@@ -23,7 +23,8 @@ namespace {
 
 struct Options {
     std::string scene, reference, regions, out = "accuracy_vs_time.csv", grid = "full";
-    std::string sweeps; // comma-separated sweep names to run (empty: all)
+    std::string sweeps;  // comma-separated sweep names to run (empty: all)
+    std::string configs; // comma-separated configuration names, e.g. ladder=4 (empty: all)
     bool append = false;
     int seeds = 2, width = 512, threads = 0;
     bool smoke = false;
@@ -47,6 +48,7 @@ Options parse(int argc, char** argv) {
         else if (a == "--threads") o.threads = std::stoi(next());
         else if (a == "--smoke") o.smoke = true;
         else if (a == "--sweeps") o.sweeps = "," + next() + ",";
+        else if (a == "--configs") o.configs = "," + next() + ",";
         else if (a == "--append") o.append = true;
         else throw pm::SettingsError("unknown option " + a);
     }
@@ -96,6 +98,8 @@ int main(int argc, char** argv) try {
                                                                   : pm::bench::full_grid();
     if (!opt.sweeps.empty())
         std::erase_if(grid, [&](const pm::bench::Config& c) { return opt.sweeps.find("," + c.sweep + ",") == std::string::npos; });
+    if (!opt.configs.empty())
+        std::erase_if(grid, [&](const pm::bench::Config& c) { return opt.configs.find("," + c.name + ",") == std::string::npos; });
     const bool header = !opt.append || !std::filesystem::exists(opt.out);
     std::ofstream csv(opt.out, opt.append ? std::ios::app : std::ios::trunc);
     if (header) csv << "scene,config,sweep,value,seed,width,global_photons,caustic_photons,global_k,caustic_k,caustic_radius,"

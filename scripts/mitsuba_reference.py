@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Makes an independent reference for one of our glTF scenes with Mitsuba 3:
-two independent halves (odd and even seeds, --pairs runs of --spp each), their mean as
+two independent halves (odd and even seeds of --runs runs of --spp each), their mean as
 reference.exr (+ reference.png, sRGB, clamped), and the residual noise of
-that mean measured from the halves: RMSE(mean - truth) ~ RMSE(a - b) / 2.
+that mean measured from the halves: RMSE(mean - truth) ~ RMSE(a - b) / 2 for equal halves.
 Optionally a cheaper render with a second dielectric model (--sensitivity)
 to find the regions where Mitsuba's model choice for glTF dielectrics does
 not matter (scenes/cornell-plastic/README.md). Writes reference.json with
 everything measured. Halves already rendered are reused (resumable).
 
   nice -n 19 scripts/mitsuba_reference.py scenes/cornell-plastic/cornell-plastic.gltf \\
-      --spp 512 --pairs 2 --out-dir scenes/cornell-plastic --work /tmp/cornell-plastic-ref \\
+      --spp 512 --runs 3 --out-dir scenes/cornell-plastic --work /tmp/cornell-plastic-ref \\
       --sensitivity principled:256:256"""
 import argparse
 import json
@@ -49,7 +49,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene")
     ap.add_argument("--spp", type=int, required=True, help="samples per pixel of each run")
-    ap.add_argument("--pairs", type=int, default=1, help="runs per half (seeds 1..2 pairs); more pairs add to the halves")
+    ap.add_argument("--runs", type=int, default=2, help="runs of --spp (seeds 1..runs; odd seeds = half A, even = B)")
     ap.add_argument("--width", type=int, default=512)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--dielectric-model", default="lambert_spec")
@@ -62,18 +62,23 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     common = dict(gltf=a.scene, spp=a.spp, width=a.width, threads=a.threads, dielectric_model=a.dielectric_model,
                   workdir=str(work))
-    # Half A = seeds 1, 3, 5, ...; half B = seeds 2, 4, 6, ...: independent, equal spp.
+    # Half A = seeds 1, 3, 5, ...; half B = seeds 2, 4, ...: independent. With n_A and n_B runs the
+    # spp-weighted mean has noise variance s2 / (n_A + n_B) and A - B has s2 (1 / n_A + 1 / n_B), so
+    # RMSE(mean) = RMSE(A - B) sqrt((1 / (n_A + n_B)) / (1 / n_A + 1 / n_B))  (= RMSE(A - B) / 2 when equal).
     runs = [load_or_render(work / f"half{s}.exr", work / f"half{s}.json", seed=s, **common)
-            for s in range(1, 2 * a.pairs + 1)]
-    ia = sum(img for img, _ in runs[0::2]) / a.pairs
-    ib = sum(img for img, _ in runs[1::2]) / a.pairs
-    ref = 0.5 * (ia + ib)
+            for s in range(1, a.runs + 1)]
+    n_a, n_b = len(runs[0::2]), len(runs[1::2])
+    ia = sum(img for img, _ in runs[0::2]) / n_a
+    ib = sum(img for img, _ in runs[1::2]) / n_b
+    ref = (n_a * ia + n_b * ib) / (n_a + n_b)
+    noise_factor = ((1 / (n_a + n_b)) / (1 / n_a + 1 / n_b)) ** 0.5
     write_exr(out / "reference.exr", ref)
     mi.Bitmap(srgb8(ref)).write(str(out / "reference.png"))
     summary = {"renderer": f"Mitsuba {mi.__version__} scalar_rgb, path tracer (NEE + MIS), max_depth 33",
-               "dielectric_model": a.dielectric_model, "spp_total": 2 * a.pairs * a.spp, "width": a.width,
+               "dielectric_model": a.dielectric_model, "spp_total": a.runs * a.spp, "width": a.width,
                "wall_s": [m["wall_s"] for _, m in runs], "cpu_s": [m["cpu_s"] for _, m in runs],
-               "rmse_between_halves": rmse(ia, ib), "residual_rmse": rmse(ia, ib) / 2,
+               "runs_per_half": [n_a, n_b], "rmse_between_halves": rmse(ia, ib),
+               "residual_rmse": rmse(ia, ib) * noise_factor,
                "mean_rgb": [float(x) for x in ref.mean(axis=(0, 1))], "load": os.getloadavg()}
     if a.sensitivity:
         model, spp, width = a.sensitivity.split(":")

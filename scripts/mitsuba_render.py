@@ -4,7 +4,7 @@ next-event estimation and MIS, 32 bounces) and writes a linear EXR; prints
 one JSON line: spp, seed, wall seconds, CPU seconds, threads.
 
   scripts/mitsuba_render.py SCENE.gltf --spp N [--seed S] [--width W] [--threads T]
-                            [--dielectric-model principled|roughplastic] --out OUT.exr
+                            [--dielectric-model lambert_spec|principled] --out OUT.exr
 Needs `pip install mitsuba==3.9.1`."""
 import argparse
 import json
