@@ -17,6 +17,7 @@ target_link_libraries(pm_flann INTERFACE PkgConfig::LZ4 OpenMP::OpenMP_CXX)
 add_library(photonmap SHARED
   src/cache/map_caches.cpp
   src/cache/record_cache.cpp
+  src/camera/camera_path.cpp
   src/core/names.cpp
   src/geometry/embree_scene.cpp
   src/gltf/glb_container.cpp

@@ -11,7 +11,6 @@ find_package(Threads REQUIRED)
 add_library(photonmapd_core STATIC
   src/api_error.cpp
   src/auth_tokens.cpp
-  src/camera_path.cpp
   src/connection_pool.cpp
   src/content_hash.cpp
   src/frame_job.cpp

@@ -49,6 +49,8 @@ std::string usage() {
                          [--caustics auto|on|off] [--global-map auto|on|off]
                          [--seed N] [--threads N] [--set KEY=VALUE]...
                          [--reference REF.exr [--regions regions.json]] [--quiet]
+                         [--path keys.json]  a camera path ({"keyframes":[...],"frames":N} or
+                                             {"poses":[...]}): one set of maps, frames OUT_0000.exr ...
   photonmap info SCENE       lights, materials and the effects the scene calls for
   photonmap --help | --version
 
@@ -92,6 +94,7 @@ Command parse_arguments(int argc, char** argv) {
         else if (a == "--png-layer") rc.png_layer = value();
         else if (a == "--reference") rc.reference = value();
         else if (a == "--regions") rc.regions = value();
+        else if (a == "--path") rc.path = value();
         else if (a == "--quiet") rc.quiet = true;
         else if (a == "--quality") value(); // applied above
         else if (a == "--camera") {

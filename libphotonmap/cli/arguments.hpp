@@ -15,6 +15,7 @@ struct RenderCommand {
     std::string png_layer = "combined";
     std::string reference;    // EXR to compare with (prints RMSE)
     std::string regions;      // regions.json for per-region means
+    std::string path;         // camera path JSON: render every frame of it with one set of maps
     std::size_t camera = 0;
     PhotonSettings photons;
     RenderSettings render;

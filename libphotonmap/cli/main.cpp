@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 
 namespace {
@@ -41,6 +43,34 @@ int run_info(const pm::cli::InfoCommand& cmd) {
     return 0;
 }
 
+// Every frame of a camera path from one set of maps: the world-space caches
+// filled by early frames make later ones cheaper. Writes OUT_0000.exr ...
+int render_path(const pm::cli::RenderCommand& cmd, const pm::Scene& scene, const pm::PhotonMaps& maps,
+                const pm::ProgressCallback& progress) {
+    std::ifstream in(cmd.path, std::ios::binary);
+    if (!in) throw pm::SettingsError("--path: cannot read '" + cmd.path + "'");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const pm::CameraPath path = pm::parse_camera_path(text, 100000);
+    const std::filesystem::path stem = std::filesystem::path(cmd.scene).stem();
+    const std::filesystem::path out = cmd.out_exr.empty() ? stem.string() + ".exr" : cmd.out_exr;
+    const auto layer = pm::layer_from_string(cmd.png_layer);
+    if (!layer) throw pm::SettingsError("--png-layer: unknown layer '" + cmd.png_layer + "'");
+    for (std::size_t i = 0; i < path.poses.size(); ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const pm::Frame frame = pm::render(scene, maps, pm::path_camera(scene.cameras(), path.poses[i]), cmd.render,
+                                           {progress, nullptr, cmd.threads});
+        for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: frame %zu: %s\n", i, w.c_str());
+        char suffix[16];
+        std::snprintf(suffix, sizeof suffix, "_%04zu", i);
+        std::filesystem::path exr = out.parent_path() / (out.stem().string() + suffix + ".exr");
+        pm::write_exr(frame, exr);
+        if (cmd.write_png) pm::write_png(frame, std::filesystem::path(exr).replace_extension(".png"), *layer);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("frame %zu/%zu  %.3f s  wrote %s\n", i + 1, path.poses.size(), s, exr.string().c_str());
+    }
+    return 0;
+}
+
 int run_render(const pm::cli::RenderCommand& cmd) {
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();
@@ -60,6 +90,7 @@ int run_render(const pm::cli::RenderCommand& cmd) {
     for (const std::string& w : ms.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     phases.insert(phases.end(), ms.timings.begin(), ms.timings.end());
 
+    if (!cmd.path.empty()) return render_path(cmd, *scene, *maps, progress);
     const pm::Frame frame =
         pm::render(*scene, *maps, scene->camera(cmd.camera), cmd.render, {progress, nullptr, cmd.threads});
     for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -1,59 +1,22 @@
 #pragma once
-// Camera paths: keyframes interpolated smoothly over a number of frames, or an
-// explicit list of poses. Parsing is a pure function of the JSON body.
-#include <nlohmann/json_fwd.hpp>
-#include <photonmap/camera.hpp>
+// Camera paths live in the library (photonmap/camera_path.hpp); the service
+// speaks nlohmann::json, so these adapters take and give parsed JSON.
+#include <photonmap/camera_path.hpp>
 
-#include <glm/vec3.hpp>
-#include <optional>
-#include <stdexcept>
-#include <string>
-#include <vector>
+#include <nlohmann/json.hpp>
 
 namespace pmd {
 
-struct Pose {
-    glm::vec3 eye{0.0f, 0.0f, 1.0f};
-    glm::vec3 target{0.0f};
-    glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float yfov = 0.8f;           // full vertical field of view, radians
+using pm::CameraPath;
+using pm::interpolate_keyframes;
+using pm::matching_camera;
+using pm::PathError;
+using pm::Pose;
 
-    pm::Camera camera() const;   // throws pm::SettingsError for a degenerate pose
-};
-
-struct CameraPath {
-    std::vector<Pose> poses;     // one per frame
-};
-
-// A malformed path body; the message names the JSON path ("keyframes[2].eye").
-class PathError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
-
-// {"keyframes": [pose...], "frames": N}  or  {"poses": [pose...]}, where a pose
-// is {"eye": [x,y,z], "target": [x,y,z], "up"?: [x,y,z], "yfov"?: radians}.
-// Every resulting pose must make a valid camera. Throws PathError.
-CameraPath parse_camera_path(const nlohmann::json& body, int max_frames);
-
-// Uniform Catmull-Rom through eye and target (end keyframes repeated as the
-// outer control points, so the path passes through every keyframe and starts
-// and ends on the first and last), normalised lerp of up, linear yfov.
-// Frame 0 is the first keyframe, frame `frames`-1 the last.
-std::vector<Pose> interpolate_keyframes(const std::vector<Pose>& keyframes, int frames);
-
-// Index of the camera in `cameras` that `c` equals up to float rounding (eye
-// within 1e-6 of its distance from the origin or 1e-6 m, view and up
-// directions within 1e-6 rad, yfov within 1e-6 rad), if any. A pose that only
-// rounding separates from a scene camera (its published eye/target, an orbit
-// starting there) then renders exactly that camera: the difference is far
-// below a pixel (1e-6 rad is 1/1000 of a pixel at 512 px) but would change the
-// frame's bits.
-std::optional<std::size_t> matching_camera(const std::vector<pm::Camera>& cameras, const pm::Camera& c);
-
-nlohmann::json to_json(const Pose& pose);
-nlohmann::json to_json(const CameraPath& path);
-// Reads the output of to_json(CameraPath) back (a stored path).
-CameraPath camera_path_from_json(const nlohmann::json& j);
+inline CameraPath parse_camera_path(const nlohmann::json& body, int max_frames) {
+    return pm::parse_camera_path(body.dump(), max_frames);
+}
+inline nlohmann::json to_json(const CameraPath& path) { return nlohmann::json::parse(pm::camera_path_to_json(path)); }
+inline CameraPath camera_path_from_json(const nlohmann::json& j) { return pm::camera_path_from_json(j.dump()); }
 
 } // namespace pmd

@@ -1,6 +1,7 @@
 #pragma once
 // Everything a user of libphotonmap needs.
 #include <photonmap/camera.hpp>
+#include <photonmap/camera_path.hpp>
 #include <photonmap/effects.hpp>
 #include <photonmap/error.hpp>
 #include <photonmap/frame.hpp>

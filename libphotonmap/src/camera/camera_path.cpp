@@ -1,4 +1,4 @@
-#include "camera_path.hpp"
+#include <photonmap/camera_path.hpp>
 
 #include <photonmap/error.hpp>
 
@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pmd {
+namespace pm {
 
 namespace {
 
@@ -68,16 +68,22 @@ glm::vec3 catmull_rom(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3&
 
 } // namespace
 
-pm::Camera Pose::camera() const { return pm::Camera::look_at(eye, target, up, yfov); }
+Camera Pose::camera() const { return Camera::look_at(eye, target, up, yfov); }
 
-std::optional<std::size_t> matching_camera(const std::vector<pm::Camera>& cameras, const pm::Camera& c) {
+Camera path_camera(const std::vector<Camera>& scene_cameras, const Pose& pose) {
+    const Camera c = pose.camera();
+    if (const auto i = matching_camera(scene_cameras, c)) return scene_cameras[*i];
+    return c;
+}
+
+std::optional<std::size_t> matching_camera(const std::vector<Camera>& cameras, const Camera& c) {
     constexpr double kTolerance = 1e-6;
     auto sin_angle = [](const glm::vec3& a, const glm::vec3& b) { // both unit length
         const glm::dvec3 x = glm::cross(glm::dvec3(a), glm::dvec3(b));
         return glm::dot(glm::dvec3(a), glm::dvec3(b)) > 0.0 ? glm::length(x) : 1.0;
     };
     for (std::size_t i = 0; i < cameras.size(); ++i) {
-        const pm::Camera& s = cameras[i];
+        const Camera& s = cameras[i];
         const double scale = std::max(1.0, double(glm::length(s.eye)));
         if (glm::length(glm::dvec3(c.eye) - glm::dvec3(s.eye)) <= kTolerance * scale &&
             sin_angle(c.forward, s.forward) <= kTolerance && sin_angle(c.up, s.up) <= kTolerance &&
@@ -118,7 +124,17 @@ std::vector<Pose> interpolate_keyframes(const std::vector<Pose>& keys, int frame
     return out;
 }
 
-CameraPath parse_camera_path(const nlohmann::json& body, int max_frames) {
+namespace {
+
+nlohmann::json parse_text(const std::string& text) {
+    try {
+        return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+        throw PathError(std::string("camera path: invalid JSON: ") + e.what());
+    }
+}
+
+CameraPath parse_camera_path_json(const nlohmann::json& body, int max_frames) {
     if (!body.is_object()) throw PathError("expected a JSON object with \"keyframes\" and \"frames\", or \"poses\"");
     for (const auto& [k, v] : body.items())
         if (k != "keyframes" && k != "frames" && k != "poses") throw PathError("unknown key '" + k + "'");
@@ -147,28 +163,38 @@ CameraPath parse_camera_path(const nlohmann::json& body, int max_frames) {
     for (std::size_t i = 0; i < path.poses.size(); ++i) {
         try {
             (void)path.poses[i].camera();
-        } catch (const pm::Error& e) {
+        } catch (const SettingsError& e) {
             throw PathError("frame " + std::to_string(i) + ": " + e.what());
         }
     }
     return path;
 }
 
-nlohmann::json to_json(const Pose& p) {
+} // namespace
+
+CameraPath parse_camera_path(const std::string& json_text, int max_frames) {
+    return parse_camera_path_json(parse_text(json_text), max_frames);
+}
+
+namespace {
+
+nlohmann::json pose_json(const Pose& p) {
     auto v = [](const glm::vec3& x) { return nlohmann::json::array({x.x, x.y, x.z}); };
     return {{"eye", v(p.eye)}, {"target", v(p.target)}, {"up", v(p.up)}, {"yfov", p.yfov}};
 }
 
-nlohmann::json to_json(const CameraPath& path) {
+} // namespace
+
+std::string camera_path_to_json(const CameraPath& path) {
     nlohmann::json poses = nlohmann::json::array();
-    for (const Pose& p : path.poses) poses.push_back(to_json(p));
-    return poses;
+    for (const Pose& p : path.poses) poses.push_back(pose_json(p));
+    return poses.dump();
 }
 
-CameraPath camera_path_from_json(const nlohmann::json& j) {
+CameraPath camera_path_from_json(const std::string& json_text) {
     CameraPath path;
-    path.poses = poses_from_json(nlohmann::json{{"poses", j}}, "poses");
+    path.poses = poses_from_json(nlohmann::json{{"poses", parse_text(json_text)}}, "poses");
     return path;
 }
 
-} // namespace pmd
+} // namespace pm
