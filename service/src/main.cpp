@@ -17,6 +17,7 @@
 #include <photonmap/version.hpp>
 
 #include <atomic>
+#include <malloc.h>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -88,6 +89,12 @@ int run(pmd::ServiceConfig config) {
     metrics.add_gauge("photonmap_builds_in_progress", "Builds running now", [&] { return double(cache.builds_in_progress()); });
     metrics.add_gauge("photonmap_render_queue_waiting", "Frames waiting for a render worker", [&] { return double(renders.waiting()); });
     metrics.add_gauge("photonmap_renders_running", "Frames being rendered now", [&] { return double(renders.running()); });
+    // The allocator's view (glibc mallinfo2), beside RSS: bytes in use by the
+    // program, and bytes freed but still held by malloc (issue 12, L7).
+    metrics.add_gauge("photonmap_malloc_in_use_bytes", "Heap bytes allocated and not freed (mallinfo2 uordblks + hblkhd)",
+                      [] { const struct mallinfo2 m = mallinfo2(); return double(m.uordblks + m.hblkhd); });
+    metrics.add_gauge("photonmap_malloc_free_held_bytes", "Heap bytes freed but kept by malloc (mallinfo2 fordblks)",
+                      [] { return double(mallinfo2().fordblks); });
     metrics.add_gauge("photonmap_scenes_stored", "Scenes in the data directory", [&] { return double(scenes.size()); });
 
     Router router(&metrics);

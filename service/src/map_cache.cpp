@@ -2,6 +2,8 @@
 
 #include <photonmap/error.hpp>
 
+#include <malloc.h>
+
 namespace pmd {
 
 const char* to_string(BuildStatus s) {
@@ -42,6 +44,12 @@ struct MapCache::Entry final : BuildContext {
 };
 
 namespace {
+
+// Evicted maps are freed (unless a render still holds them), but glibc keeps
+// freed memory in its arenas: with a 20 MB budget and 30 builds RSS grew from
+// 27 to 122 MB while the bytes in use stayed at the cache's ~24 MB (issue 12,
+// L7: retention, not a leak). malloc_trim returns the free pages to the system.
+void release_free_memory() { malloc_trim(0); }
 
 // Sorts a failed build's exception into an error code and message.
 void describe(std::exception_ptr ep, std::string& code, std::string& message) {
@@ -100,7 +108,8 @@ void MapCache::remove_locked(const std::string& id) {
     m_entries.erase(it);
 }
 
-void MapCache::evict_locked(const Entry* keep) {
+std::size_t MapCache::evict_locked(const Entry* keep) {
+    std::size_t evicted = 0;
     for (auto it = m_lru.begin(); m_bytes > m_options.budget_bytes && it != m_lru.end();) {
         const Entry& e = *m_entries.at(*it);
         if (&e == keep || e.status != BuildStatus::ready) {
@@ -110,7 +119,9 @@ void MapCache::evict_locked(const Entry* keep) {
         const std::string id = *it++; // remove_locked erases the node `it` pointed at
         remove_locked(id);
         m_metrics.cache_evictions.inc();
+        ++evicted;
     }
+    return evicted;
 }
 
 void MapCache::ensure(const std::string& id, std::shared_ptr<const pm::Scene> preloaded) {
@@ -259,6 +270,7 @@ void MapCache::run_build(const EntryPtr& e) {
 
     std::unique_lock lock(m_mutex);
     --m_building;
+    std::size_t evicted = 0;
     const auto it = m_entries.find(e->id);
     const bool current = it != m_entries.end() && it->second == e; // not erased meanwhile
     if (!error) {
@@ -268,11 +280,12 @@ void MapCache::run_build(const EntryPtr& e) {
         if (current) {
             m_bytes += e->bytes;
             m_records[e->id] = assets->record;
-            evict_locked(e.get());
+            evicted = evict_locked(e.get());
         }
         lock.unlock();
         m_metrics.builds_finished.inc();
         e->promise.set_value(std::move(assets));
+        if (evicted > 0) release_free_memory();
         return;
     }
     describe(error, e->error_code, e->error_message);
@@ -283,6 +296,7 @@ void MapCache::run_build(const EntryPtr& e) {
     lock.unlock();
     (cancelled ? m_metrics.builds_cancelled : m_metrics.builds_failed).inc();
     e->promise.set_exception(error);
+    release_free_memory(); // what the failed build allocated
 }
 
 } // namespace pmd

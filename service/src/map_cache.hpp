@@ -141,7 +141,7 @@ private:
     EntryPtr create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded);
     void touch_locked(Entry& e);
     void remove_locked(const std::string& id);
-    void evict_locked(const Entry* keep);
+    std::size_t evict_locked(const Entry* keep); // entries evicted
     void build_loop();
     void run_build(const EntryPtr& e);
 
