@@ -42,6 +42,14 @@ add_test(NAME service.pytest
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(service.pytest PROPERTIES LABELS service TIMEOUT 600 ENVIRONMENT "${pm_service_env}")
 
+# The soak of issue 12 (~2 minutes): uploads, frames, paths, deletes, bad
+# inputs and slow clients mixed; zero 5xx on valid requests, peak RSS budget.
+add_test(NAME service.soak
+  COMMAND ${pm_service_python} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_soak.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(service.soak PROPERTIES LABELS "service;soak" TIMEOUT 480
+  ENVIRONMENT "${pm_service_env};PHOTONMAP_SOAK_SECONDS=120")
+
 # The short load test: a few clients on a cached scene; zero errors and zero
 # rebuilds, no timing assertions.
 add_test(NAME service.load
