@@ -234,6 +234,7 @@ struct HttpServer::Impl {
             if (!ok) {
                 close_after(res);
                 std::string().swap(body);
+                malloc_trim(0);
                 if (too_large)
                     write_error(res, 413, "payload_too_large",
                                 "request body exceeds the limit of " + std::to_string(limit) +

@@ -65,8 +65,21 @@ void drain(double seconds, const sigset_t& signals, std::atomic<bool>& draining,
     std::fprintf(stderr, "photonmapd: drained after %.1f s\n", std::chrono::duration<double>(Clock::now() - t0).count());
 }
 
+// glibc's allocator, tuned for a server whose large blocks (request bodies,
+// photon arrays, images) come and go on many threads: blocks of 1 MiB and more
+// are mmapped and returned to the system when freed (the default threshold
+// grows to the largest block freed, after which such blocks stay in the heap),
+// and at most 4 arenas are kept (one per thread by default: each of the 128
+// connection threads could retain a 64 MiB body). Measured in issue 12: five
+// gzip bombs in a row peaked at 139 MiB and left 75 MiB resident before.
+void tune_allocator() {
+    mallopt(M_MMAP_THRESHOLD, 1 << 20);
+    mallopt(M_ARENA_MAX, 4);
+}
+
 int run(pmd::ServiceConfig config) {
     using namespace pmd;
+    tune_allocator();
     // Block the shutdown signals in every thread; main waits for them below.
     sigset_t signals;
     sigemptyset(&signals);

@@ -26,7 +26,12 @@ import requests
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from hostile import MiB, connect, peak_rss, raw_request  # noqa: E402
 
-RSS_BUDGET = 384 * MiB
+# The cache holds built scenes up to its budget (default 2 GiB, which would be
+# the process's size under enough distinct scenes): the soak runs with a 64 MiB
+# budget so that evictions happen, and the RSS budget is that plus 320 MiB for
+# requests in flight, frames, allocator slack and the process itself.
+CACHE = "64M"
+RSS_BUDGET = (64 + 320) * MiB
 PHOTONS = {"global_photons": 20_000, "caustic_photons": 50_000}
 FRAME = {"width": 24, "height": 24, "spp": 1, "wait": 30}
 
@@ -216,11 +221,13 @@ def temporaries(data_dir: Path) -> list[str]:
 
 
 def soak(start_server, cornell_bytes, seconds: float) -> dict:
-    srv = start_server()
+    srv = start_server("--cache-bytes", CACHE)
     result = Soak(srv, cornell_bytes, seconds).run()
     metrics = srv.metrics()
     result["frames_rendered"] = metrics.get("photonmap_frames_rendered_total", 0)
     result["head_timeouts"] = metrics.get("photonmap_http_head_timeouts_total", 0)
+    result["cache_evictions"] = metrics.get("photonmap_cache_evictions_total", 0)
+    result["builds"] = metrics.get("photonmap_builds_finished_total", 0)
     assert srv.stop() == 0
     result["temporaries"] = temporaries(srv.data_dir)
     return result
