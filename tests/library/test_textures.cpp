@@ -306,3 +306,72 @@ TEST(Textures, AlphaMaskCheckerCastsACheckerShadow) {
     const double want = open / 64.0;
     EXPECT_NEAR(lit, want, 0.02 * want) << "lit fraction of the floor";
 }
+
+TEST(Textures, TexturedEmitterLightsAsItsTextureAndSamplesTheBrightTexel) {
+    // A 2 x 2 quad at z = 1 facing down, its emissive texture black except one
+    // texel (x, y in [-0.5, 0]: 1/16 of the area) of radiance S; a floor of
+    // albedo a at z = 0 seen from below the emitter. Floor radiance =
+    // a / pi x E, E = S h^2 / r^4 integrated over the bright texel.
+    constexpr float kS = 10.0f, kAlbedo = 0.5f;
+    GltfBuilder b;
+    std::vector<std::uint16_t> texels(4 * 4 * 4, 0);
+    for (int i = 0; i < 16; ++i) texels[std::size_t(4 * i + 3)] = 255;
+    for (int c = 0; c < 3; ++c) texels[std::size_t(4 * (2 * 4 + 1) + c)] = 255; // texel (1, 2)
+    const int tex = b.png_texture(4, 4, texels, 8, kNearest);
+    const int emitter = b.raw_material({{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0.0}}},
+                                        {"emissiveFactor", {1, 1, 1}},
+                                        {"emissiveTexture", {{"index", tex}}},
+                                        {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", kS}}},
+                                                        {"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+    // A 4 x 4 grid of quads (one per texel: the power table is per triangle),
+    // facing -z; uv = ((x + 1) / 2, (1 - y) / 2).
+    std::vector<glm::vec3> p;
+    std::vector<float> uv;
+    std::vector<std::uint32_t> idx;
+    for (int j = 0; j <= 4; ++j)
+        for (int i = 0; i <= 4; ++i) {
+            const float x = -1.0f + 0.5f * i, y = -1.0f + 0.5f * j;
+            p.push_back({x, y, 1.0f});
+            uv.insert(uv.end(), {(x + 1.0f) / 2.0f, (1.0f - y) / 2.0f});
+        }
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const auto a = std::uint32_t(j * 5 + i), bb = a + 1, c = a + 5, d = a + 6;
+            idx.insert(idx.end(), {a, c, d, a, d, bb}); // CCW seen from below
+        }
+    b.mesh_with(p, idx, emitter, {{"TEXCOORD_0", b.float_accessor(uv, 2)}});
+    b.quad({-2, -2, 0}, {2, -2, 0}, {2, 2, 0}, {-2, 2, 0}, b.diffuse(glm::vec3(kAlbedo)));
+    b.ortho_camera({0, 0, 0.5f}, {0, 0, 0, 1}, 1.0f);
+    const auto scene = b.load();
+    auto analytic = [&](float x, float y) {
+        double e = 0.0;
+        const int n = 200;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j) {
+                const double sx = -0.5 + 0.5 * (i + 0.5) / n, sy = -0.5 + 0.5 * (j + 0.5) / n;
+                const double r2 = (sx - x) * (sx - x) + (sy - y) * (sy - y) + 1.0;
+                e += 1.0 / (r2 * r2) * (0.25 / (n * n));
+            }
+        return float(kAlbedo / kPi * kS * e);
+    };
+    const pm::Frame f = render(*scene, 16);
+    const pm::Image& img = f.layer(pm::Layer::direct);
+    // Means over 8 x 8 pixel windows (x, y = world position of the window's centre).
+    for (const auto& [x, y] : std::vector<std::pair<float, float>>{{-0.25f, -0.25f}, {0.5f, 0.5f}, {-0.75f, 0.5f}}) {
+        const int px = int((x + 1.0f) / 2.0f * kRes), py = int((1.0f - y) / 2.0f * kRes);
+        glm::vec3 sum(0.0f);
+        float sum2 = 0.0f;
+        for (int dy = -4; dy < 4; ++dy)
+            for (int dx = -4; dx < 4; ++dx) {
+                const glm::vec3 v = pixel(img, px + dx, py + dy);
+                sum += v;
+                sum2 += v.x * v.x;
+            }
+        const float mean = sum.x / 64.0f, want = analytic(x, y);
+        EXPECT_NEAR(mean, want, 0.05f * want) << "floor under (" << x << ", " << y << ")";
+        // Sampled by power: nearly every shadow ray goes to the bright texel, so
+        // pixels agree (by area, 15 of 16 would miss it: relative spread ~1).
+        const float spread = std::sqrt(std::max(0.0f, sum2 / 64.0f - mean * mean)) / mean;
+        EXPECT_LT(spread, 0.35f) << "pixel-to-pixel spread under (" << x << ", " << y << ")";
+    }
+}

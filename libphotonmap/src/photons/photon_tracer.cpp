@@ -114,7 +114,7 @@ std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::
             while (i >= first[light + 1]) ++light;
             Rng rng(seed, domain, i);
             const EmittedRay e = sample_emission(scene, light, rng);
-            const glm::vec3 power = scene.lights[light].power / float(per_light[light]);
+            const glm::vec3 power = scene.lights[light].power * e.power_scale / float(per_light[light]);
             trace_one(scene, pass, Ray{e.origin, e.dir}, power, max_depth, rng, out);
         }
         reporter.advance(end - begin);

@@ -2,6 +2,7 @@
 
 #include "../geometry/ray_offset.hpp"
 #include "../sampling/warps.hpp"
+#include "../shading/surface_attributes.hpp"
 
 #include <glm/geometric.hpp>
 #include <cmath>
@@ -14,6 +15,7 @@ namespace {
 struct AreaPoint {
     glm::vec3 p;
     glm::vec3 n; // unit geometric normal of the front (CCW) side
+    glm::vec3 radiance_over_pdf{0.0f}; // L at p over its pdf by area
 };
 
 AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2 u, float u_tri) {
@@ -24,7 +26,9 @@ AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2
     const glm::vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
     const glm::vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
     const glm::vec2 bary = square_to_triangle(u);
-    return {a + bary.x * (b - a) + bary.y * (c - a), glm::normalize(glm::cross(b - a, c - a))};
+    const AreaLightSampler& sampler = scene.area_samplers[light];
+    return {a + bary.x * (b - a) + bary.y * (c - a), glm::normalize(glm::cross(b - a, c - a)),
+            emitted_radiance(scene, mesh, std::uint32_t(t), bary) * sampler.area_over_pmf[t]};
 }
 
 } // namespace
@@ -70,7 +74,11 @@ EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng) 
         const bool two_sided = scene.materials[scene.meshes[l.mesh].material].double_sided;
         if (two_sided && rng.uniform() < 0.5f) ap.n = -ap.n;
         const glm::vec3 dir = Frame3(ap.n).to_world(square_to_cosine_hemisphere({rng.uniform(), rng.uniform()}));
-        return {offset_ray_origin(ap.p, ap.n), glm::normalize(dir)};
+        // Photon power Phi / N x (L / pdf) / sum(L A): exactly 1 for an untextured emitter.
+        const glm::vec3& integral = scene.area_samplers[light].power_integral;
+        glm::vec3 scale(0.0f);
+        for (int c = 0; c < 3; ++c) scale[c] = integral[c] > 0.0f ? ap.radiance_over_pdf[c] / integral[c] : 0.0f;
+        return {offset_ray_origin(ap.p, ap.n), glm::normalize(dir), scale};
     }
     }
     return {l.position, {0, 0, 1}};
@@ -107,8 +115,9 @@ DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm:
         const bool two_sided = scene.materials[scene.meshes[l.mesh].material].double_sided;
         if (two_sided) cos_l = std::abs(cos_l);
         if (cos_l <= 0.0f) return s;
-        // Uniform by area: pdf_area = 1 / A, so E = L cos_l A / d^2 (times cos at p by the caller).
-        s.irradiance = l.intensity * (cos_l * l.area / d2);
+        // Triangle t with pmf p_t, uniform in it: pdf_area = p_t / A_t, so
+        // E = L(x) cos_l A_t / (p_t d^2) (times cos at p by the caller).
+        s.irradiance = ap.radiance_over_pdf * (cos_l / d2);
         return s;
     }
     }

@@ -13,12 +13,14 @@ namespace pm::detail {
 struct EmittedRay {
     glm::vec3 origin;
     glm::vec3 dir;
+    glm::vec3 power_scale{1.0f}; // area lights: the triangle's colour/power relative to the light's (textured emitters)
 };
 
 // Point: METHOD.md's rejection sampler over the sphere. Spot: uniform in the
 // outer cone, accepted with the glTF falloff (so every photon carries equal
 // power). Directional: uniform over a disk covering the scene's bounding
-// sphere. Area: uniform point by area, cosine direction about the front.
+// sphere. Area: a triangle by power (AreaLightSampler), a uniform point in
+// it, cosine direction about the front.
 EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng);
 
 // One shadow-ray sample towards a light from point p.

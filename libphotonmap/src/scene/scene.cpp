@@ -4,9 +4,12 @@
 #include "../gltf/gltf_loader.hpp"
 #include "light_sampling.hpp"
 #include "../sampling/warps.hpp"
+#include "../shading/surface_attributes.hpp"
 #include <photonmap/error.hpp>
 
 #include <glm/geometric.hpp>
+#include <glm/mat2x2.hpp>
+#include <glm/matrix.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -59,31 +62,77 @@ Camera default_camera(const Bounds& b) {
     return c;
 }
 
-// Every mesh with an emissive material becomes one area light, sampled by triangle area.
+// Mean of the emissive texture over triangle t: a 4 x 4 stratified set of
+// points, each read at the mip level of a sixteenth of the triangle.
+glm::vec3 mean_emissive_texture(const SceneData& d, const TriangleMesh& mesh, std::size_t t, const TextureRef& ref) {
+    const Texture& tex = d.textures[std::size_t(ref.texture)];
+    const auto& uv = ref.texcoord == 0 ? mesh.uv0 : mesh.uv1;
+    float lod = 0.0f;
+    if (!uv.empty()) {
+        const glm::vec2 d1 = uv[mesh.indices[3 * t + 1]] - uv[mesh.indices[3 * t]];
+        const glm::vec2 d2 = uv[mesh.indices[3 * t + 2]] - uv[mesh.indices[3 * t]];
+        const glm::mat2 lin(ref.transform[0], ref.transform[1]);
+        const float texels = std::abs(d1.x * d2.y - d1.y * d2.x) * std::abs(glm::determinant(lin)) *
+                             float(tex.width()) * float(tex.height()) / 16.0f;
+        lod = texels > 1.0f ? 0.5f * std::log2(texels) : 0.0f;
+    }
+    glm::vec3 sum(0.0f);
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+            const glm::vec2 bary = square_to_triangle({(i + 0.5f) / 4.0f, (j + 0.5f) / 4.0f});
+            sum += glm::vec3(sample_ref(d, ref, hit_attributes(mesh, std::uint32_t(t), bary), lod));
+        }
+    return sum / 16.0f;
+}
+
+// Every mesh with an emissive material becomes one area light; its triangles
+// are picked by power (area x mean radiance), so a textured emitter's bright
+// parts get the samples.
 void add_area_lights(SceneData& d) {
     d.area_samplers.resize(d.lights.size());
     for (std::size_t m = 0; m < d.meshes.size(); ++m) {
         const TriangleMesh& mesh = d.meshes[m];
         const Material& mat = d.materials[mesh.material];
         if (!mat.is_emissive()) continue;
-        std::vector<double> areas(mesh.triangle_count());
+        const TextureRef* tex = mesh.material < d.material_textures.size() &&
+                                        d.material_textures[mesh.material].emissive.valid()
+                                    ? &d.material_textures[mesh.material].emissive
+                                    : nullptr;
+        const std::size_t n = mesh.triangle_count();
+        std::vector<double> areas(n), power(n);
+        std::vector<glm::vec3> radiance(n, mat.emission);
         double total = 0.0;
-        for (std::size_t t = 0; t < areas.size(); ++t) {
+        glm::dvec3 sum_la(0.0);
+        for (std::size_t t = 0; t < n; ++t) {
             const glm::vec3& a = mesh.positions[mesh.indices[3 * t]];
             const glm::vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
             const glm::vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
             areas[t] = 0.5 * double(glm::length(glm::cross(b - a, c - a)));
+            if (tex) radiance[t] *= mean_emissive_texture(d, mesh, t, *tex);
+            power[t] = areas[t] * double(radiance[t].x + radiance[t].y + radiance[t].z);
             total += areas[t];
+            sum_la += glm::dvec3(radiance[t]) * areas[t];
         }
-        if (!(total > 0.0)) continue;
+        double power_total = 0.0;
+        for (const double p : power) power_total += p;
+        if (!(total > 0.0) || !(power_total > 0.0)) continue;
+        // 0.9 by power, 0.1 by area (defensive: a triangle whose 16-point mean
+        // missed a bright texel keeps a chance).
+        std::vector<double> mix(n);
+        for (std::size_t t = 0; t < n; ++t) mix[t] = 0.9 * power[t] / power_total + 0.1 * areas[t] / total;
+        AreaLightSampler sampler{Distribution1D(mix), std::vector<float>(n, 0.0f), glm::vec3(sum_la)};
+        for (std::size_t t = 0; t < n; ++t) {
+            const double pmf = sampler.triangles.pmf(t);
+            if (pmf > 0.0) sampler.area_over_pmf[t] = float(areas[t] / pmf);
+        }
         Light l;
         l.type = LightType::area;
         l.name = mesh.name;
         l.mesh = std::uint32_t(m);
         l.area = float(total);
-        l.intensity = mat.emission;
+        l.intensity = glm::vec3(sum_la / total); // mean radiance: power = pi L A (x2 when double-sided)
         d.lights.push_back(l);
-        d.area_samplers.push_back(AreaLightSampler{Distribution1D(areas)});
+        d.area_samplers.push_back(std::move(sampler));
     }
 }
 

@@ -29,9 +29,15 @@ struct TriangleMesh {
     std::size_t vertex_count() const { return positions.empty() ? 0 : positions.size() - 1; }
 };
 
-// Per area light: pick an emitting triangle with probability by area.
+// Per area light: pick an emitting triangle with probability by its power
+// (area x mean emitted radiance over the emissive texture; a tenth of the
+// probability by area, so no triangle the mean underrates is never picked),
+// so a small bright bulb on a large mesh gets the samples. Within a triangle
+// points are uniform and the emission is the texture's value there.
 struct AreaLightSampler {
     Distribution1D triangles;
+    std::vector<float> area_over_pmf; // A_t / p_t: 1 / pdf by area of a point in triangle t
+    glm::vec3 power_integral{0.0f};   // sum_t A_t mean_t(L): the light's emitted radiance x area
 };
 
 struct SceneData {

@@ -43,6 +43,17 @@ inline float hit_alpha(const SceneData& scene, const MaterialTextures& mt, const
     return alpha;
 }
 
+// Emitted radiance of a mesh's material at a point (emissive factor x texture).
+inline glm::vec3 emitted_radiance(const SceneData& scene, const TriangleMesh& mesh, std::uint32_t triangle,
+                                  glm::vec2 bary) {
+    glm::vec3 l = scene.materials[mesh.material].emission;
+    if (mesh.material < scene.material_textures.size()) {
+        const TextureRef& ref = scene.material_textures[mesh.material].emissive;
+        if (ref.valid()) l *= glm::vec3(sample_ref(scene, ref, hit_attributes(mesh, triangle, bary), 0.0f));
+    }
+    return l;
+}
+
 // Whether a candidate hit is a hole: below alphaCutoff for MASK, or with
 // probability 1 - alpha for BLEND (`u` uniform in [0, 1), fixed per ray and
 // triangle so a ray's answer does not change between queries).
