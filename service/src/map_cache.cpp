@@ -25,7 +25,8 @@ struct MapCache::Entry final : BuildContext {
 
     // Guarded by MapCache::m_mutex.
     BuildStatus status = BuildStatus::queued;
-    std::string error_code, error_message;
+    BuildError error_code = BuildError::none;
+    std::string error_message;
     AssetsPtr assets;
     std::size_t bytes = 0;
     std::list<std::string>::iterator lru;
@@ -52,31 +53,42 @@ namespace {
 void release_free_memory() { malloc_trim(0); }
 
 // Sorts a failed build's exception into an error code and message.
-void describe(std::exception_ptr ep, std::string& code, std::string& message) {
+void describe(std::exception_ptr ep, BuildError& code, std::string& message) {
     try {
         std::rethrow_exception(ep);
     } catch (const pm::Cancelled&) {
-        code = "cancelled";
+        code = BuildError::cancelled;
         message = "the build was cancelled";
     } catch (const pm::SceneError& e) {
-        code = "invalid_scene";
+        code = BuildError::invalid_scene;
         message = e.what();
     } catch (const pm::SettingsError& e) {
-        code = "invalid_scene";
+        code = BuildError::invalid_scene;
         message = e.what();
     } catch (const std::bad_alloc&) {
-        code = "internal";
+        code = BuildError::out_of_memory;
         message = "out of memory while building the photon maps";
     } catch (const std::exception& e) {
-        code = "internal";
+        code = BuildError::internal;
         message = e.what();
     } catch (...) {
-        code = "internal";
+        code = BuildError::internal;
         message = "unknown error while building the photon maps";
     }
 }
 
 } // namespace
+
+const char* to_string(BuildError e) {
+    switch (e) {
+    case BuildError::none: return "none";
+    case BuildError::invalid_scene: return "invalid_scene";
+    case BuildError::cancelled: return "cancelled";
+    case BuildError::out_of_memory: return "out_of_memory";
+    case BuildError::internal: return "internal";
+    }
+    return "internal";
+}
 
 MapCache::MapCache(Options options, BuildFunction build, Metrics& metrics)
     : m_options(options), m_build(std::move(build)), m_metrics(metrics) {
@@ -142,7 +154,7 @@ MapCache::Acquired MapCache::acquire(const std::string& id, std::chrono::millise
     EntryPtr e;
     {
         std::lock_guard lock(m_mutex);
-        if (m_stopping) throw BuildFailed("cancelled", "the server is shutting down");
+        if (m_stopping) throw BuildFailed(BuildError::cancelled, "the server is shutting down");
         const auto it = m_entries.find(id);
         if (it != m_entries.end() && it->second->status == BuildStatus::ready) {
             touch_locked(*it->second);
@@ -167,7 +179,8 @@ MapCache::Acquired MapCache::acquire(const std::string& id, std::chrono::millise
     try {
         return {e->future.get(), false, waited};
     } catch (...) {
-        std::string code, message;
+        BuildError code = BuildError::internal;
+        std::string message;
         describe(std::current_exception(), code, message);
         throw BuildFailed(code, message);
     }
@@ -244,7 +257,7 @@ void MapCache::build_loop() {
             m_pending.pop_front();
             if (e->cancel.is_cancelled()) {
                 e->status = BuildStatus::failed;
-                e->error_code = "cancelled";
+                e->error_code = BuildError::cancelled;
                 e->error_message = "the build was cancelled";
                 lock.unlock();
                 e->promise.set_exception(std::make_exception_ptr(pm::Cancelled()));
@@ -290,7 +303,7 @@ void MapCache::run_build(const EntryPtr& e) {
     }
     describe(error, e->error_code, e->error_message);
     e->status = BuildStatus::failed;
-    const bool cancelled = e->error_code == "cancelled";
+    const bool cancelled = e->error_code == BuildError::cancelled;
     // A cancelled build leaves no entry behind: the next use starts afresh.
     if (cancelled && current) remove_locked(e->id);
     lock.unlock();

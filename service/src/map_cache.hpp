@@ -78,18 +78,23 @@ public:
     double progress;
 };
 
-// The build failed or was cancelled; code is "invalid_scene", "cancelled" or "internal".
+// Why a build failed: what a caller branches on (the message is for people).
+enum class BuildError { none, invalid_scene, cancelled, out_of_memory, internal };
+const char* to_string(BuildError e); // the API's error code: "invalid_scene", "cancelled", ...
+
+// The build failed or was cancelled.
 class BuildFailed : public std::runtime_error {
 public:
-    BuildFailed(std::string code, const std::string& message) : std::runtime_error(message), code(std::move(code)) {}
-    std::string code;
+    BuildFailed(BuildError code, const std::string& message) : std::runtime_error(message), code(code) {}
+    BuildError code;
 };
 
 struct CacheEntryInfo {
     BuildStatus status = BuildStatus::queued;
     double progress = 0.0;
     std::string phase;
-    std::string error_code, error_message; // when failed
+    BuildError error_code = BuildError::none; // when failed
+    std::string error_message;
     bool cached = false;                   // assets held in memory now
 };
 

@@ -48,6 +48,7 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
     const nlohmann::json& sum = stored.summary;
     nlohmann::json r = {
         {"id", stored.id},
+        {"name", stored.name},
         {"status", entry ? to_string(entry->status) : "stored"},
         {"progress", entry ? entry->progress : 0.0},
         {"photon_settings", nlohmann::json::parse(pm::to_json(stored.photon_settings))},
@@ -63,7 +64,7 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
     };
     if (entry && !entry->phase.empty()) r["phase"] = entry->phase;
     if (entry && entry->status == BuildStatus::failed)
-        r["error"] = {{"code", entry->error_code}, {"message", entry->error_message}};
+        r["error"] = {{"code", to_string(entry->error_code)}, {"message", entry->error_message}};
     if (!stored.corrupt.empty()) {
         // Quarantined: scene.bin fails its content hash; a re-upload repairs it.
         r["status"] = "corrupt";

@@ -119,7 +119,7 @@ TEST(MapCache, FailedBuildReportsItsErrorAndIsRetriedOnEnsure) {
         cache.acquire("x", 10s);
         FAIL();
     } catch (const pmd::BuildFailed& e) {
-        EXPECT_EQ(e.code, "invalid_scene");
+        EXPECT_EQ(e.code, pmd::BuildError::invalid_scene);
     }
     EXPECT_EQ(cache.info("x")->status, pmd::BuildStatus::failed);
     cache.ensure("x");

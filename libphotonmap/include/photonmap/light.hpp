@@ -17,7 +17,7 @@ struct Light {
     glm::vec3 intensity{0.0f};
     float cos_inner = 1.0f;    // spot cone (glTF smooth falloff between inner and outer)
     float cos_outer = 0.0f;
-    std::uint32_t mesh = 0;    // area: index of the emissive mesh in Scene::meshes()
+    std::uint32_t mesh = 0;    // area: index of the emissive mesh among the scene's triangle meshes (internal SceneData::meshes)
     float area = 0.0f;         // area: total emitting area m^2
     glm::vec3 power{0.0f};     // emitted flux W (directional: through the scene's bounding disk)
 };

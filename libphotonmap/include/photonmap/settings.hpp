@@ -1,6 +1,6 @@
 #pragma once
 // Settings as plain structs; their defaults live here and nowhere else.
-// JSON (de)serialisation with the same key names is in settings_json.hpp.
+// JSON and key=value (de)serialisation with the same key names is in settings_io.hpp.
 #include <cstdint>
 #include <string>
 

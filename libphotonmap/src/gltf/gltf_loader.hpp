@@ -1,5 +1,6 @@
 #pragma once
-// The one user of tinygltf: glTF / GLB bytes to SceneData (before finalize).
+// glTF / GLB bytes to SceneData (before finalize). tinygltf is used by the files of
+// src/gltf/ only (this loader and gltf_accessor); no header outside them names its types.
 #include "../scene/scene_data.hpp"
 #include <filesystem>
 #include <memory>

@@ -35,7 +35,7 @@ void throw_if_errors(const gltf::Report& report, const std::string& source) {
         if (total > kMaxErrorsInMessage) message += "; ...";
         message += ")";
     }
-    throw SceneError(message);
+    throw SceneError(message, ErrorLocation{source, errors.front().path});
 }
 
 bool ends_with_glb(const std::string& name) {

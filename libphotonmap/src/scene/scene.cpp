@@ -192,7 +192,7 @@ void finalize_scene(SceneData& d) {
 
 std::shared_ptr<const Scene> Scene::load(const std::filesystem::path& file, const LoadOptions& options) {
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw SceneError(file.string() + ": cannot open file");
+    if (!in) throw SceneError(file.string() + ": cannot open file", ErrorLocation{file.string(), ""});
     std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     LoadOptions o = options;
     if (o.source_name == LoadOptions{}.source_name) o.source_name = file.string();
@@ -201,15 +201,21 @@ std::shared_ptr<const Scene> Scene::load(const std::filesystem::path& file, cons
 
 std::shared_ptr<const Scene> Scene::load_from_memory(std::span<const unsigned char> bytes, const LoadOptions& options,
                                                      const std::filesystem::path& base_dir) {
-    auto data = detail::load_gltf(bytes, options, base_dir);
     try {
-        detail::finalize_scene(*data);
-    } catch (const SceneError&) {
-        throw;
-    } catch (const Error& e) {
-        throw SceneError(options.source_name + ": " + e.what());
+        auto data = detail::load_gltf(bytes, options, base_dir);
+        try {
+            detail::finalize_scene(*data);
+        } catch (const SceneError&) {
+            throw;
+        } catch (const Error& e) {
+            throw SceneError(options.source_name + ": " + e.what());
+        }
+        return std::make_shared<const Scene>(std::move(data));
+    } catch (const SceneError& e) {
+        // Every SceneError leaves the library naming its file as a field.
+        if (!e.where().file.empty()) throw;
+        throw SceneError(e.what(), ErrorLocation{options.source_name, e.where().element});
     }
-    return std::make_shared<const Scene>(std::move(data));
 }
 
 Scene::Scene(std::unique_ptr<detail::SceneData> data) : m_data(std::move(data)) {}

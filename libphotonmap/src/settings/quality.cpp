@@ -39,7 +39,7 @@ void apply_quality(const std::string& name, PhotonSettings& photons, RenderSetti
         render.gather_rays = p.gather_rays;
         return;
     }
-    throw SettingsError("quality: '" + name + "' is not one of preview, default, final");
+    throw SettingsError("quality", "quality: '" + name + "' is not one of preview, default, final");
 }
 
 std::vector<std::string> quality_names() {

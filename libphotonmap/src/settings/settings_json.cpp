@@ -90,7 +90,7 @@ bool set_from_table(const std::map<std::string, Field<S>>& table, S& s, const st
     } catch (const SettingsError& e) {
         std::string msg = e.what();
         if (msg.rfind(": ", 0) == 0) msg = msg.substr(2); // parse_number had no key to name
-        throw SettingsError(key + ": " + msg);
+        throw SettingsError(key, key + ": " + msg);
     }
     return true;
 }
@@ -115,7 +115,7 @@ S load(const std::map<std::string, Field<S>>& table, const std::string& text, co
     for (const auto& [k, v] : j.items()) {
         const std::string text_value = v.is_string() ? v.template get<std::string>() : v.dump();
         if (!set_from_table(table, s, k, text_value))
-            throw SettingsError(std::string(what) + ": unknown key '" + k + "'");
+            throw SettingsError(k, std::string(what) + ": unknown key '" + k + "'");
     }
     return s;
 }

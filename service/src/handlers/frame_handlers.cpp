@@ -60,14 +60,15 @@ MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, do
                       to_string(e.status), e.progress * 100.0);
         throw ApiError(503, "not_ready", msg, {{"Retry-After", std::to_string(retry)}});
     } catch (const BuildFailed& e) {
-        if (e.code == "cancelled" && !ctx.scenes.get(id))
+        if (e.code == BuildError::cancelled && !ctx.scenes.get(id))
             throw ApiError(404, "not_found", "scene " + id + " was deleted while its photon maps were being built");
         // The build found scene.bin failing its content hash (the store marked it).
         if (const std::optional<StoredScene> s = ctx.scenes.get(id); s && !s->corrupt.empty())
             throw_corrupt(*s);
-        if (e.code == "cancelled")
+        if (e.code == BuildError::cancelled)
             throw ApiError(503, "not_ready", "the build was cancelled: " + std::string(e.what()), {{"Retry-After", "1"}});
-        if (e.code == "invalid_scene") throw ApiError(422, "invalid_scene", e.what());
+        if (e.code == BuildError::invalid_scene) throw ApiError(422, "invalid_scene", e.what());
+        if (e.code == BuildError::out_of_memory) throw ApiError(503, "out_of_memory", e.what());
         throw ApiError(500, "internal", std::string("the build failed: ") + e.what());
     }
 }
@@ -116,6 +117,9 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     job->layer = query.layer;
     job->format = query.format;
     job->exposure = query.exposure;
+    job->tone = query.tone;
+    job->aux_layers = query.aux_layers && query.format == ImageFormat::exr;
+    job->scene_id = stored.id;
     job->region = query.region;
     std::future<FrameResult> result = job->promise.get_future();
 
