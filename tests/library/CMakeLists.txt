@@ -14,6 +14,8 @@ add_executable(library_tests
   test_sampling.cpp
   test_settings_io.cpp
   test_textures.cpp
+  test_tonemap.cpp
+  test_errors.cpp
 )
 target_link_libraries(library_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(library_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

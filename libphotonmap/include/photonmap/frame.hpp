@@ -1,5 +1,8 @@
 #pragma once
 // A rendered frame: one linear RGB float image per component layer.
+#include <photonmap/camera.hpp>
+#include <photonmap/settings.hpp>
+
 #include <array>
 #include <optional>
 #include <string>
@@ -25,6 +28,15 @@ struct Image {
     Image(int w, int h) : width(w), height(h), rgb(std::size_t(w) * h * 3, 0.0f) {}
 };
 
+// Per-pixel data for compositing and denoisers, rendered on request
+// (RenderOptions::aux_layers) from the same jittered camera samples as the
+// beauty layers: the first surface each sample hits.
+struct AuxLayers {
+    Image albedo;              // mean base colour at the first hit (black where nothing is hit)
+    Image normal;              // mean world-space shading normal facing the camera (0 where nothing is hit)
+    std::vector<float> depth;  // nearest camera-space depth along the view axis, +inf where nothing is hit
+};
+
 // Ordered (phase name, seconds) pairs.
 using PhaseTimings = std::vector<std::pair<std::string, double>>;
 
@@ -33,6 +45,9 @@ struct Frame {
     int height = 0;
     // Indexed by Layer; a layer the render plan skipped is absent (nullopt).
     std::array<std::optional<Image>, kAllLayers.size()> layers;
+    std::optional<AuxLayers> aux;
+    Camera camera;             // what was rendered (for the EXR's worldToCamera / worldToNDC)
+    RenderSettings settings;   // with which settings
     PhaseTimings timings;
     std::vector<std::string> warnings;
     double mean_spp = 0.0; // camera samples per pixel taken (adaptive sampling varies it)

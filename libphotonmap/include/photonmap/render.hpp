@@ -7,6 +7,7 @@
 #include <photonmap/settings.hpp>
 
 #include <optional>
+#include <vector>
 
 namespace pm {
 
@@ -37,6 +38,7 @@ struct RenderOptions {
     // Compute the `photons` view layer (a lookup per sample that only that
     // view needs). Off: the frame has no photons layer.
     bool photons_view = true;
+    bool aux_layers = false; // also fill Frame::aux (albedo, normal, depth)
 };
 
 // L = emitted + I1 direct + I2 specular/glossy + I3 caustics + I4 indirect
@@ -45,5 +47,9 @@ struct RenderOptions {
 // Throws SettingsError (also for a region outside the frame), Cancelled.
 Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera,
              const RenderSettings& settings, const RenderOptions& options = {});
+
+// The layers render() will fill for this scene and these maps, known before
+// any ray is traced (so a caller can refuse an absent layer up front).
+std::vector<Layer> planned_layers(const Scene& scene, const PhotonMaps& maps, const RenderOptions& options = {});
 
 } // namespace pm

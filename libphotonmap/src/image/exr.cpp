@@ -1,17 +1,31 @@
-// The one user of OpenEXR: multi-layer files, one channel set per layer.
+// The one user of OpenEXR: multi-layer files, one channel set per layer, and
+// a header that says how the frame was made.
 #include <photonmap/error.hpp>
 #include <photonmap/image_io.hpp>
+#include <photonmap/settings_io.hpp>
+#include <photonmap/version.hpp>
 
 #include <ImfArray.h>
 #include <ImfChannelList.h>
+#include <ImfDoubleAttribute.h>
+#include <ImfFloatAttribute.h>
+#include <ImfIntAttribute.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStdIO.h>
+#include <half.h>
 
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <sstream>
 
@@ -37,44 +51,135 @@ private:
     std::size_t m_pos = 0;
 };
 
-void write_frame(const Frame& frame, Imf::OStream& stream) {
-    Imf::Header header(frame.width, frame.height);
-    Imf::FrameBuffer fb;
-    const std::size_t xs = 3 * sizeof(float), ys = xs * std::size_t(frame.width);
-    auto add = [&](const std::string& prefix, const Image& img) {
-        const char* names[] = {"R", "G", "B"};
-        for (int c = 0; c < 3; ++c) {
-            const std::string name = prefix.empty() ? names[c] : prefix + "." + names[c];
-            header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-            fb.insert(name, Imf::Slice(Imf::FLOAT, (char*)(img.rgb.data() + c), xs, ys));
+// OpenEXR camera space (as RenderMan's): left-handed, +x right, +y up, +z the
+// viewing direction; Imath matrices act on row vectors (p' = p M).
+Imath::M44f world_to_camera(const Camera& c) {
+    const glm::vec3 right = glm::normalize(glm::cross(c.forward, c.up));
+    const glm::vec3 axes[3] = {right, c.up, c.forward};
+    Imath::M44f m; // identity
+    for (int col = 0; col < 3; ++col) {
+        for (int row = 0; row < 3; ++row) m[row][col] = axes[col][row];
+        m[3][col] = -glm::dot(axes[col], c.eye);
+    }
+    return m;
+}
+
+// NDC: (0, 0) the top-left and (1, 1) the bottom-right corner of the display
+// window, after the homogeneous divide (w = camera z).
+Imath::M44f world_to_ndc(const Camera& c, int width, int height) {
+    const float t = std::tan(0.5f * c.yfov), aspect = float(width) / float(height);
+    Imath::M44f p(0.5f / (t * aspect), 0.0f, 0.0f, 0.0f, //
+                  0.0f, -0.5f / t, 0.0f, 0.0f,           //
+                  0.5f, 0.5f, 1.0f, 1.0f,                //
+                  0.0f, 0.0f, 0.0f, 0.0f);
+    return world_to_camera(c) * p;
+}
+
+// Each field of a settings JSON object as its own attribute "<prefix>.<field>".
+void add_settings(Imf::Header& header, const std::string& prefix, const std::string& json) {
+    const nlohmann::json fields = nlohmann::json::parse(json); // items() must not outlive it
+    for (const auto& [key, value] : fields.items()) {
+        const std::string name = prefix + "." + key;
+        if (value.is_number_integer() && value.get<long long>() >= INT32_MIN && value.get<long long>() <= INT32_MAX)
+            header.insert(name, Imf::IntAttribute(value.get<int>()));
+        else if (value.is_number())
+            header.insert(name, Imf::DoubleAttribute(value.get<double>()));
+        else
+            header.insert(name, Imf::StringAttribute(value.is_string() ? value.get<std::string>() : value.dump()));
+    }
+}
+
+void add_metadata(Imf::Header& header, const Frame& frame, const ExrMetadata& meta) {
+    header.insert("software", Imf::StringAttribute(std::string("photonmap ") + kVersion));
+    Imf::addChromaticities(header, Imf::Chromaticities()); // the default: Rec.709 primaries, D65 white
+    Imf::addWorldToCamera(header, world_to_camera(frame.camera));
+    // NDC of the whole frame (a region frame is a window of it).
+    Imf::addWorldToNDC(header, world_to_ndc(frame.camera, frame.settings.width, frame.settings.height));
+    header.insert("photonmap.camera.yfov", Imf::FloatAttribute(frame.camera.yfov));
+    if (!frame.camera.name.empty()) header.insert("photonmap.camera.name", Imf::StringAttribute(frame.camera.name));
+    if (!meta.scene_id.empty()) header.insert("photonmap.scene_id", Imf::StringAttribute(meta.scene_id));
+    add_settings(header, "photonmap.render", to_json(frame.settings));
+    if (meta.photons) add_settings(header, "photonmap.photons", to_json(*meta.photons));
+    header.insert("photonmap.seed", Imf::StringAttribute(std::to_string(frame.settings.seed))); // u64, exact
+    for (const PhaseTimings* timings : {&meta.timings, &frame.timings})
+        for (const auto& [phase, seconds] : *timings)
+            header.insert("photonmap.time." + phase, Imf::DoubleAttribute(seconds));
+}
+
+// Channels of one interleaved float buffer, stored as FLOAT or HALF. A half
+// file needs half pixels in memory: the copies live in `halves`.
+class Channels {
+public:
+    Channels(Imf::Header& header, bool half) : m_header(header), m_half(half) {}
+
+    // full: 32-bit even in a half file.
+    void add(const std::string& name, const float* base, std::size_t stride, std::size_t count, int width,
+             bool full = false) {
+        const std::size_t ys = stride * std::size_t(width);
+        if (!m_half || full) {
+            m_header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+            m_fb.insert(name, Imf::Slice(Imf::FLOAT, (char*)base, stride * sizeof(float), ys * sizeof(float)));
+            return;
         }
-    };
+        std::vector<::half>& h = m_halves.emplace_back(count);
+        for (std::size_t i = 0; i < count; ++i) h[i] = ::half(base[i * stride]);
+        m_header.channels().insert(name, Imf::Channel(Imf::HALF));
+        m_fb.insert(name, Imf::Slice(Imf::HALF, (char*)h.data(), sizeof(::half), sizeof(::half) * std::size_t(width)));
+    }
+
+    void add_rgb(const std::string& prefix, const Image& img, const char* const names[3]) {
+        for (int c = 0; c < 3; ++c)
+            add(prefix.empty() ? names[c] : prefix + "." + names[c], img.rgb.data() + c, 3,
+                std::size_t(img.width) * std::size_t(img.height), img.width);
+    }
+
+    const Imf::FrameBuffer& frame_buffer() const { return m_fb; }
+
+private:
+    Imf::Header& m_header;
+    bool m_half;
+    Imf::FrameBuffer m_fb;
+    std::deque<std::vector<::half>> m_halves; // stable addresses
+};
+
+void write_frame(const Frame& frame, const ExrOptions& options, Imf::OStream& stream) {
+    Imf::Header header(frame.width, frame.height);
+    add_metadata(header, frame, options.metadata);
+    Channels ch(header, options.half);
+    static const char* const rgb[] = {"R", "G", "B"};
+    static const char* const xyz[] = {"X", "Y", "Z"};
     for (Layer l : kAllLayers)
-        if (frame.has(l)) add(to_string(l), frame.layer(l));
-    add("", frame.layer(Layer::combined)); // plain RGB: what viewers show by default
+        if (frame.has(l)) ch.add_rgb(to_string(l), frame.layer(l), rgb);
+    ch.add_rgb("", frame.layer(Layer::combined), rgb); // plain RGB: what viewers show by default
+    if (frame.aux) {
+        ch.add_rgb("albedo", frame.aux->albedo, rgb);
+        ch.add_rgb("normal", frame.aux->normal, xyz);
+        // Depth stays 32-bit: half floats step by 2 units past 2048.
+        ch.add("Z", frame.aux->depth.data(), 1, frame.aux->depth.size(), frame.width, true);
+    }
     Imf::OutputFile file(stream, header);
-    file.setFrameBuffer(fb);
+    file.setFrameBuffer(ch.frame_buffer());
     file.writePixels(frame.height);
 }
 
 } // namespace
 
-std::vector<unsigned char> encode_exr(const Frame& frame) {
+std::vector<unsigned char> encode_exr(const Frame& frame, const ExrOptions& options) {
     try {
         MemoryOStream stream;
-        write_frame(frame, stream);
+        write_frame(frame, options, stream);
         return std::move(stream.data());
     } catch (const std::exception& e) {
         throw ImageError(std::string("EXR encoding failed: ") + e.what());
     }
 }
 
-void write_exr(const Frame& frame, const std::filesystem::path& path) {
+void write_exr(const Frame& frame, const std::filesystem::path& path, const ExrOptions& options) {
     try {
         std::ofstream out(path, std::ios::binary);
         if (!out) throw ImageError(path.string() + ": cannot open for writing");
         Imf::StdOFStream stream(out, path.string().c_str());
-        write_frame(frame, stream);
+        write_frame(frame, options, stream);
     } catch (const ImageError&) {
         throw;
     } catch (const std::exception& e) {

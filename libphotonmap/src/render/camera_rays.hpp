@@ -1,5 +1,7 @@
 #pragma once
 #include "../geometry/ray.hpp"
+#include "../sampling/rng.hpp"
+#include "../sampling/warps.hpp"
 #include <photonmap/camera.hpp>
 
 #include <glm/geometric.hpp>
@@ -35,5 +37,12 @@ private:
     bool m_ortho;
     float m_tan, m_aspect, m_w, m_h;
 };
+
+// Camera sample s of spp within a pixel: stratified jitter drawn first from the
+// sample's stream, so every pass over the same pixel sees the same positions.
+inline glm::vec2 pixel_jitter(Rng& rng, int s, int spp) {
+    const float jx = rng.uniform(), jy = rng.uniform();
+    return stratify(s, spp, {jx, jy});
+}
 
 } // namespace pm::detail

@@ -1,6 +1,7 @@
 #include <photonmap/render.hpp>
 
 #include "camera_rays.hpp"
+#include "aux_layers.hpp"
 #include "integrator.hpp"
 #include "../sampling/warps.hpp"
 #include "../core/progress_reporter.hpp"
@@ -48,6 +49,19 @@ PixelRegion checked_region(const RenderSettings& settings, const RenderOptions& 
     return r;
 }
 
+bool layer_planned(const detail::RenderPlan& plan, Layer l) {
+    switch (l) {
+    case Layer::combined: return true;
+    case Layer::direct: return plan.direct;
+    case Layer::specular: return plan.specular;
+    case Layer::caustic: return plan.caustic;
+    case Layer::indirect: return plan.indirect;
+    case Layer::emitted: return plan.emitted;
+    case Layer::photons: return plan.photons;
+    }
+    return false;
+}
+
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 } // namespace
@@ -70,16 +84,10 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     Frame frame;
     frame.width = rw;
     frame.height = rh;
-    auto enable = [&](Layer l, bool on) {
-        if (on) frame.layers[std::size_t(l)].emplace(rw, rh);
-    };
-    enable(Layer::combined, true);
-    enable(Layer::direct, plan.direct);
-    enable(Layer::specular, plan.specular);
-    enable(Layer::caustic, plan.caustic);
-    enable(Layer::indirect, plan.indirect);
-    enable(Layer::emitted, plan.emitted);
-    enable(Layer::photons, plan.photons);
+    frame.camera = camera;
+    frame.settings = settings;
+    for (Layer l : kAllLayers)
+        if (layer_planned(plan, l)) frame.layers[std::size_t(l)].emplace(rw, rh);
 
     // Adaptive sampling runs a second pass over the pixels the first flagged;
     // its decision reads the first pass one pixel around each pixel, so the
@@ -109,8 +117,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         for (int b = 0; b < count; ++b) {
             const std::uint64_t index = pixel * std::uint64_t(max_spp) + std::uint64_t(first + b);
             detail::Rng rng(settings.seed, detail::RngDomain::pixels, index);
-            const float jx = rng.uniform(), jy = rng.uniform();
-            const glm::vec2 j = detail::stratify(b, count, {jx, jy});
+            const glm::vec2 j = detail::pixel_jitter(rng, b, count);
             clock.active = index % detail::ComponentClock::kClockEvery == 0; // sampled timers
             const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
             ++ps.taken;
@@ -249,9 +256,22 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     std::uint64_t taken = 0;
     for (std::uint64_t n : samples) taken += n;
     frame.mean_spp = double(taken) / (double(rw) * double(rh));
+    if (options.aux_layers) {
+        const auto ta = Clock::now();
+        frame.aux = detail::render_aux_layers(scene.data(), camera, settings, region, options);
+        frame.timings.push_back({"render: aux layers", std::chrono::duration<double>(Clock::now() - ta).count()});
+    }
     if (non_finite > 0)
         frame.warnings.push_back(std::to_string(non_finite.load()) + " non-finite samples dropped");
     return frame;
+}
+
+std::vector<Layer> planned_layers(const Scene& scene, const PhotonMaps& maps, const RenderOptions& options) {
+    const detail::RenderPlan plan = make_plan(scene, maps, options);
+    std::vector<Layer> out;
+    for (Layer l : kAllLayers)
+        if (layer_planned(plan, l)) out.push_back(l);
+    return out;
 }
 
 } // namespace pm
