@@ -46,6 +46,7 @@ add_library(photonmap SHARED
   src/photons/photon_maps.cpp
   src/photons/photon_tracer.cpp
   src/photons/radiance_estimate.cpp
+  src/render/aux_layers.cpp
   src/render/integrator.cpp
   src/render/integrator_cache.cpp
   src/render/render.cpp
@@ -73,7 +74,8 @@ add_library(photonmap_internal INTERFACE)
 target_include_directories(photonmap_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(photonmap_internal INTERFACE photonmap TBB::tbb)
 
-add_executable(photonmap_cli cli/main.cpp cli/arguments.cpp cli/progress_bar.cpp)
+add_executable(photonmap_cli cli/main.cpp cli/arguments.cpp cli/interrupt.cpp cli/output_paths.cpp
+  cli/progress_bar.cpp cli/scene_report.cpp)
 set_target_properties(photonmap_cli PROPERTIES OUTPUT_NAME photonmap)
 target_link_libraries(photonmap_cli PRIVATE photonmap)
 # The installed CLI finds libphotonmap.so in <prefix>/lib without LD_LIBRARY_PATH.

@@ -12,6 +12,6 @@ $SUDO apt-get install -y \
   libembree-dev libopenexr-dev libtinygltf-dev libglm-dev libflann-dev \
   libcpp-httplib-dev nlohmann-json3-dev libstb-dev libtbb-dev liblz4-dev \
   libgtest-dev libgmock-dev clang libclang-rt-14-dev libomp-14-dev \
-  python3 python3-numpy python3-matplotlib python3-requests python3-pytest \
+  python3 python3-venv python3-numpy python3-matplotlib python3-requests python3-pytest \
   chromium chromium-driver python3-selenium fonts-liberation \
-  curl haproxy golang-go python3-venv
+  curl haproxy golang-go

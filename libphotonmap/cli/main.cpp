@@ -1,9 +1,13 @@
 // photonmap: render a glTF scene with photon mapping from the command line.
 #include "arguments.hpp"
+#include "interrupt.hpp"
+#include "output_paths.hpp"
 #include "progress_bar.hpp"
+#include "scene_report.hpp"
 
 #include <photonmap/photonmap.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,33 +17,16 @@
 
 namespace {
 
-void print_effects(const pm::Effects& fx) {
-    auto line = [](const char* name, const pm::EffectDecision& d) {
-        std::fprintf(stderr, "  %-12s %-3s  %s\n", name, d.enabled ? "yes" : "no", d.reason.c_str());
-    };
-    std::fprintf(stderr, "effects:\n");
-    line("light", fx.light_reaches_scene);
-    line("caustics", fx.caustics);
-    line("diffuse", fx.diffuse);
-    line("specular", fx.specular);
-    line("refraction", fx.refraction);
-    line("glossy", fx.glossy);
-    line("emission", fx.emission);
-}
+using Clock = std::chrono::steady_clock;
 
-void print_scene(const pm::Scene& scene) {
-    std::fprintf(stderr, "scene: %zu triangles, %zu materials, %zu lights, %zu cameras\n", scene.triangle_count(),
-                 scene.materials().size(), scene.lights().size(), scene.cameras().size());
-    for (const std::string& w : scene.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 int run_info(const pm::cli::InfoCommand& cmd) {
     const auto scene = pm::Scene::load(cmd.scene);
-    print_scene(*scene);
-    for (const pm::Light& l : scene->lights())
-        std::fprintf(stderr, "  light %-28s %-11s power %.4g %.4g %.4g W\n", l.name.c_str(),
-                     pm::to_string(l.type).c_str(), l.power.x, l.power.y, l.power.z);
-    print_effects(scene->effects());
+    pm::cli::print_scene(*scene);
+    pm::cli::print_lights(*scene);
+    pm::cli::print_materials(*scene);
+    pm::cli::print_effects(scene->effects());
     return 0;
 }
 
@@ -58,7 +45,7 @@ int render_path(const pm::cli::RenderCommand& cmd, const pm::Scene& scene, const
     for (std::size_t i = 0; i < path.poses.size(); ++i) {
         const auto t0 = std::chrono::steady_clock::now();
         const pm::Frame frame = pm::render(scene, maps, pm::path_camera(scene.cameras(), path.poses[i]), cmd.render,
-                                           {progress, nullptr, cmd.threads});
+                                           {progress, &pm::cli::interrupt_token(), cmd.threads});
         for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: frame %zu: %s\n", i, w.c_str());
         char suffix[16];
         std::snprintf(suffix, sizeof suffix, "_%04zu", i);
@@ -71,70 +58,105 @@ int render_path(const pm::cli::RenderCommand& cmd, const pm::Scene& scene, const
     return 0;
 }
 
-int run_render(const pm::cli::RenderCommand& cmd) {
-    using Clock = std::chrono::steady_clock;
-    const auto t_start = Clock::now();
-    pm::PhaseTimings phases;
-    auto t0 = Clock::now();
-    const auto scene = pm::Scene::load(cmd.scene);
-    phases.push_back({"scene load + BVH", std::chrono::duration<double>(Clock::now() - t0).count()});
-    if (!cmd.quiet) {
-        print_scene(*scene);
-        print_effects(scene->effects());
-    }
-    pm::cli::ProgressBar bar(!cmd.quiet);
-    auto progress = [&bar](std::string_view phase, double f) { bar.update(phase, f); };
+pm::Camera pick_camera(const pm::Scene& scene, const pm::cli::RenderCommand& cmd) {
+    const pm::cli::CameraOverride& look = cmd.look;
+    if (look.eye) return pm::Camera::look_at(*look.eye, *look.target, look.up.value_or(glm::vec3(0, 1, 0)),
+                                             look.yfov.value_or(0.8f));
+    pm::Camera c = scene.camera(cmd.camera);
+    if (look.yfov) c.yfov = *look.yfov;
+    return c;
+}
 
-    const auto maps = pm::PhotonMaps::build(*scene, cmd.photons, {progress, nullptr, cmd.threads});
-    const pm::PhotonMapStats& ms = maps->stats();
-    for (const std::string& w : ms.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    phases.insert(phases.end(), ms.timings.begin(), ms.timings.end());
-
-    if (!cmd.path.empty()) return render_path(cmd, *scene, *maps, progress);
-    const pm::Frame frame =
-        pm::render(*scene, *maps, scene->camera(cmd.camera), cmd.render, {progress, nullptr, cmd.threads});
-    for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    phases.insert(phases.end(), frame.timings.begin(), frame.timings.end());
-
-    const std::filesystem::path stem = std::filesystem::path(cmd.scene).stem();
-    const std::string exr = cmd.out_exr.empty() ? stem.string() + ".exr" : cmd.out_exr;
-    t0 = Clock::now();
-    pm::write_exr(frame, exr);
-    std::string png;
-    if (cmd.write_png) {
-        png = cmd.out_png.empty() ? std::filesystem::path(exr).replace_extension(".png").string() : cmd.out_png;
-        const auto layer = pm::layer_from_string(cmd.png_layer);
-        if (!layer) throw pm::SettingsError("--png-layer: unknown layer '" + cmd.png_layer + "'");
-        pm::write_png(frame, png, *layer);
-    }
-    phases.push_back({"write images", std::chrono::duration<double>(Clock::now() - t0).count()});
-    const double total = std::chrono::duration<double>(Clock::now() - t_start).count();
-
+void print_summary(const pm::PhotonMapStats& ms, const pm::Frame& frame, const pm::PhaseTimings& phases,
+                   double total) {
     std::fprintf(stderr, "photons: global %zu stored of %llu emitted (%s), caustic %zu stored of %llu emitted (%s)\n",
                  ms.global_stored, (unsigned long long)ms.global_emitted, ms.global_reason.c_str(),
                  ms.caustic_stored, (unsigned long long)ms.caustic_emitted, ms.caustic_reason.c_str());
     std::fprintf(stderr, "layers:");
     for (pm::Layer l : pm::kAllLayers)
         std::fprintf(stderr, " %s%s", pm::to_string(l).c_str(), frame.has(l) ? "" : "(absent)");
+    if (frame.aux) std::fprintf(stderr, " albedo normal depth");
     std::fprintf(stderr, "\ntimings (s):\n");
     for (const auto& [name, s] : phases) std::fprintf(stderr, "  %-26s %8.3f\n", name.c_str(), s);
     std::fprintf(stderr, "  %-26s %8.3f\n", "total", total);
-    std::printf("wrote %s%s%s\n", exr.c_str(), png.empty() ? "" : " and ", png.c_str());
+}
 
-    if (!cmd.reference.empty()) {
-        const pm::Image ref = pm::read_exr(cmd.reference);
-        const pm::Image& img = frame.layer(pm::Layer::combined);
-        std::printf("rmse %.5f  relmse %.5f  (against %s)\n", pm::rmse(img, ref), pm::relative_mse(img, ref),
-                    cmd.reference.c_str());
-        if (!cmd.regions.empty()) {
-            const std::string key = stem.string();
-            for (const auto& [name, rect] : pm::read_regions(cmd.regions, key, img.width, img.height)) {
-                const glm::dvec3 a = pm::mean_rgb(img, rect), b = pm::mean_rgb(ref, rect);
-                std::printf("  %-18s mean %.4f %.4f %.4f  ref %.4f %.4f %.4f  rmse %.4f\n", name.c_str(), a.x, a.y,
-                            a.z, b.x, b.y, b.z, pm::rmse(img, ref, rect));
-            }
-        }
+void print_comparison(const pm::cli::RenderCommand& cmd, const pm::Frame& frame) {
+    const pm::Image ref = pm::read_exr(cmd.reference);
+    const pm::Image& img = frame.layer(pm::Layer::combined);
+    std::printf("rmse %.5f  relmse %.5f  (against %s)\n", pm::rmse(img, ref), pm::relative_mse(img, ref),
+                cmd.reference.c_str());
+    if (cmd.regions.empty()) return;
+    const std::string key = std::filesystem::path(cmd.scene).stem().string();
+    for (const auto& [name, rect] : pm::read_regions(cmd.regions, key, img.width, img.height)) {
+        const glm::dvec3 a = pm::mean_rgb(img, rect), b = pm::mean_rgb(ref, rect);
+        std::printf("  %-18s mean %.4f %.4f %.4f  ref %.4f %.4f %.4f  rmse %.4f\n", name.c_str(), a.x, a.y, a.z,
+                    b.x, b.y, b.z, pm::rmse(img, ref, rect));
     }
+}
+
+int run_render(const pm::cli::RenderCommand& cmd) {
+    const auto t_start = Clock::now();
+    const pm::CancelToken& cancel = pm::cli::interrupt_token();
+
+    // Everything that can be refused is refused before minutes of work.
+    const std::filesystem::path stem = std::filesystem::path(cmd.scene).stem();
+    const std::string exr = cmd.out_exr.empty() ? stem.string() + ".exr" : cmd.out_exr;
+    const std::string png = !cmd.write_png ? std::string()
+                            : cmd.out_png.empty() ? std::filesystem::path(exr).replace_extension(".png").string()
+                                                  : cmd.out_png;
+    pm::cli::check_writable("--out", exr);
+    if (!png.empty()) pm::cli::check_writable("--png", png);
+    const pm::Layer png_layer = *pm::layer_from_string(cmd.png_layer); // checked by the parser
+
+    pm::PhaseTimings phases;
+    auto t0 = Clock::now();
+    const auto scene = pm::Scene::load(cmd.scene);
+    phases.push_back({"scene load + BVH", seconds_since(t0)});
+    const pm::Camera camera = pick_camera(*scene, cmd);
+    if (!cmd.quiet) {
+        pm::cli::print_scene(*scene);
+        pm::cli::print_effects(scene->effects());
+    }
+    pm::cli::ProgressBar bar(!cmd.quiet);
+    auto progress = [&bar](std::string_view phase, double f) { bar.update(phase, f); };
+
+    const auto maps = pm::PhotonMaps::build(*scene, cmd.photons, {progress, &cancel, cmd.threads});
+    const pm::PhotonMapStats& ms = maps->stats();
+    phases.insert(phases.end(), ms.timings.begin(), ms.timings.end());
+    if (!cmd.path.empty()) return render_path(cmd, *scene, *maps, progress);
+    if (!png.empty()) {
+        const auto planned = pm::planned_layers(*scene, *maps);
+        if (std::find(planned.begin(), planned.end(), png_layer) == planned.end())
+            throw pm::SettingsError("--png-layer " + cmd.png_layer +
+                                    ": the scene does not call for this layer (photonmap info shows its effects)");
+    }
+
+    pm::RenderOptions ro{progress, &cancel, cmd.threads};
+    ro.aux_layers = cmd.aux;
+    const pm::Frame frame = pm::render(*scene, *maps, camera, cmd.render, ro);
+    phases.insert(phases.end(), frame.timings.begin(), frame.timings.end());
+
+    t0 = Clock::now();
+    pm::cli::PendingOutputs outputs;
+    pm::ExrOptions exr_options = cmd.exr;
+    exr_options.metadata.photons = cmd.photons;
+    exr_options.metadata.scene_id = stem.string();
+    exr_options.metadata.timings = {phases.front()};
+    exr_options.metadata.timings.insert(exr_options.metadata.timings.end(), ms.timings.begin(), ms.timings.end());
+    pm::write_exr(frame, outputs.temporary_for(exr), exr_options);
+    if (!png.empty()) pm::write_png(frame, outputs.temporary_for(png), png_layer, cmd.png);
+    if (cancel.is_cancelled()) throw pm::Cancelled(); // the temporaries go, nothing is replaced
+    outputs.commit();
+    phases.push_back({"write images", seconds_since(t0)});
+
+    if (!cmd.quiet) {
+        for (const std::string& w : ms.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        print_summary(ms, frame, phases, seconds_since(t_start));
+        std::printf("wrote %s%s%s\n", exr.c_str(), png.empty() ? "" : " and ", png.c_str());
+    }
+    if (!cmd.reference.empty()) print_comparison(cmd, frame);
     return 0;
 }
 
@@ -143,8 +165,8 @@ int run_render(const pm::cli::RenderCommand& cmd) {
 int main(int argc, char** argv) {
     try {
         const pm::cli::Command cmd = pm::cli::parse_arguments(argc, argv);
-        if (cmd.help) {
-            std::cout << pm::cli::usage();
+        if (!cmd.help.empty()) {
+            std::cout << cmd.help;
             return 0;
         }
         if (cmd.version) {
@@ -153,6 +175,9 @@ int main(int argc, char** argv) {
         }
         if (cmd.info) return run_info(*cmd.info);
         return run_render(*cmd.render);
+    } catch (const pm::Cancelled&) {
+        std::fprintf(stderr, "\ninterrupted: nothing written\n");
+        return 130;
     } catch (const pm::SceneError& e) {
         std::fprintf(stderr, "scene error: %s\n", e.what());
         return 2;

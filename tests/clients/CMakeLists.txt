@@ -3,28 +3,6 @@
 # viewer in headless Chromium. Each test that needs something missing
 # (photonmapd, chromium, selenium) exits 77 and shows as "Not Run".
 
-set(PHOTONMAP_CLIENTS_PYTHON "" CACHE FILEPATH
-    "Python >= 3.11 with pytest (and selenium for the browser test); empty: search")
-find_package(Python3 COMPONENTS Interpreter QUIET)
-
-# The first candidate that imports `modules` (Debian's /usr/bin/python3 has
-# python3-pytest and python3-selenium; a pyenv/venv python on PATH may not).
-function(pm_find_python out modules)
-  set(candidates ${PHOTONMAP_CLIENTS_PYTHON} ${Python3_EXECUTABLE} /usr/bin/python3)
-  foreach(py IN LISTS candidates)
-    if(NOT py OR NOT EXISTS "${py}")
-      continue()
-    endif()
-    execute_process(COMMAND "${py}" -c "import sys; assert sys.version_info >= (3, 11); import ${modules}"
-                    RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-    if(rc EQUAL 0)
-      set(${out} "${py}" PARENT_SCOPE)
-      return()
-    endif()
-  endforeach()
-  set(${out} "" PARENT_SCOPE)
-endfunction()
-
 pm_find_python(PM_PYTEST_PYTHON "pytest")
 pm_find_python(PM_BROWSER_PYTHON "pytest, selenium")
 if(NOT PM_PYTEST_PYTHON)

@@ -1,0 +1,54 @@
+#include "scene_report.hpp"
+
+#include <cstdio>
+
+namespace pm::cli {
+
+void print_scene(const Scene& scene) {
+    std::fprintf(stderr, "scene: %zu triangles, %zu materials, %zu lights, %zu cameras\n", scene.triangle_count(),
+                 scene.materials().size(), scene.lights().size(), scene.cameras().size());
+    for (const std::string& w : scene.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+void print_lights(const Scene& scene) {
+    std::fprintf(stderr, "lights:\n");
+    for (const Light& l : scene.lights())
+        std::fprintf(stderr, "  %-28s %-11s power %.4g %.4g %.4g W\n", l.name.c_str(), to_string(l.type).c_str(),
+                     l.power.x, l.power.y, l.power.z);
+}
+
+void print_materials(const Scene& scene) {
+    std::fprintf(stderr, "materials:\n");
+    auto rgb = [](const glm::vec3& v) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.3f %.3f %.3f", v.x, v.y, v.z);
+        return std::string(buf);
+    };
+    std::size_t i = 0;
+    for (const Material& m : scene.materials()) {
+        const std::string name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+        std::fprintf(stderr, "  %s\n    d %s  s %s  t %s\n", name.c_str(), rgb(m.nominal.d).c_str(),
+                     rgb(m.nominal.s).c_str(), rgb(m.nominal.t).c_str());
+        std::fprintf(stderr, "    roughness %.3f  metallic %.3f  base colour %s  ior %.3f  transmission %.3f  %s%s\n",
+                     m.roughness, m.metallic, rgb(m.base_color).c_str(), m.ior, m.transmission,
+                     m.thin_walled ? "thin-walled" : "solid", m.double_sided ? "  double-sided" : "");
+        if (m.is_emissive()) std::fprintf(stderr, "    emission %s W/(sr m^2)\n", rgb(m.emission).c_str());
+        ++i;
+    }
+}
+
+void print_effects(const Effects& fx) {
+    auto line = [](const char* name, const EffectDecision& d) {
+        std::fprintf(stderr, "  %-12s %-3s  %s\n", name, d.enabled ? "yes" : "no", d.reason.c_str());
+    };
+    std::fprintf(stderr, "effects:\n");
+    line("light", fx.light_reaches_scene);
+    line("caustics", fx.caustics);
+    line("diffuse", fx.diffuse);
+    line("specular", fx.specular);
+    line("refraction", fx.refraction);
+    line("glossy", fx.glossy);
+    line("emission", fx.emission);
+}
+
+} // namespace pm::cli
