@@ -16,6 +16,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 FrameResult render_frame(const FrameJob& job) {
     FrameResult out;
     pm::RenderOptions options;
+    options.aux_layers = job.aux_layers;
     options.cancel = job.cancel.get();
     options.threads = job.threads;
     options.region = job.region;
@@ -34,13 +35,17 @@ FrameResult render_frame(const FrameJob& job) {
     t0 = Clock::now();
     std::vector<unsigned char> bytes;
     if (job.format == ImageFormat::exr) {
-        bytes = pm::encode_exr(frame);
+        pm::ExrOptions exr;
+        exr.metadata.scene_id = job.scene_id;
+        exr.metadata.photons = job.assets->maps->settings();
+        exr.metadata.timings = job.assets->maps->stats().timings;
+        bytes = pm::encode_exr(frame, exr);
         out.content_type = "image/x-exr";
     } else {
         if (!frame.has(job.layer))
             throw LayerAbsent("layer '" + pm::to_string(job.layer) + "' is not part of this scene's frames (it has " +
                               out.layers + ")");
-        bytes = pm::encode_png(frame.layer(job.layer), job.exposure);
+        bytes = pm::encode_png(frame.layer(job.layer), pm::PngOptions{.exposure = job.exposure, .tone = job.tone});
         out.content_type = "image/png";
     }
     out.bytes.assign(bytes.begin(), bytes.end());

@@ -41,6 +41,9 @@ struct FrameJob {
     pm::Layer layer = pm::Layer::combined;
     ImageFormat format = ImageFormat::png;
     float exposure = 1.0f;
+    pm::ToneCurve tone = pm::ToneCurve::clip;
+    bool aux_layers = false;
+    std::string scene_id;                  // for the EXR header
     std::optional<pm::PixelRegion> region; // a tile of the frame
     pm::ThreadSettings threads;
 

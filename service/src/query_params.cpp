@@ -37,18 +37,12 @@ std::size_t parse_index(const std::string& parameter, const std::string& text) {
     return std::size_t(v);
 }
 
-// Library messages start with the field name ("width must be in [1, 16384]").
-std::string field_of(const std::string& message) {
-    const auto end = message.find_first_of(" :");
-    return message.substr(0, end);
-}
-
 template <class Settings>
 void validate_settings(const Settings& s) {
     try {
         pm::validate(s);
     } catch (const pm::SettingsError& e) {
-        throw QueryError(field_of(e.what()), e.what());
+        throw QueryError(e.field(), e.what());
     }
 }
 
@@ -145,7 +139,7 @@ pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& li
     pm::RenderSettings unused;
     apply_preset(query, s, unused);
     for (const auto& [key, value] : query) {
-        if (key == "quality") continue;
+        if (key == "quality" || key == "name") continue;
         bool known = false;
         try {
             known = pm::set_field(s, key, value);
@@ -155,7 +149,7 @@ pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& li
         if (!known) {
             std::string names;
             for (const std::string& n : pm::photon_setting_names()) names += (names.empty() ? "" : ", ") + n;
-            throw QueryError(key, "unknown parameter '" + key + "' (quality, " + names + ")");
+            throw QueryError(key, "unknown parameter '" + key + "' (name, quality, " + names + ")");
         }
     }
     validate_settings(s);
@@ -165,6 +159,17 @@ pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& li
             throw QueryError(name, std::string(name) + ": " + std::to_string(value) + " exceeds the limit of " +
                                        std::to_string(limits.max_photons) + " photons (--max-photons)");
     return s;
+}
+
+std::string parse_scene_name(const QueryParams& query) {
+    for (const auto& [key, value] : query) {
+        if (key != "name") continue;
+        if (value.size() > 200) throw QueryError(key, "name: longer than 200 bytes");
+        for (const unsigned char c : value)
+            if (c < 0x20 || c == 0x7f) throw QueryError(key, "name: control characters are not allowed");
+        return value;
+    }
+    return "";
 }
 
 FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, bool camera_allowed) {
@@ -210,6 +215,15 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
             const double e = parse_double(key, value);
             if (!(e > 0.0 && e <= 1e6)) throw QueryError(key, "exposure: must be in (0, 1e6]");
             q.exposure = float(e);
+        } else if (key == "tonemap") {
+            try {
+                q.tone = pm::tone_curve_from_string(value);
+            } catch (const pm::SettingsError& e) {
+                throw QueryError(key, std::string("tonemap: ") + e.what());
+            }
+        } else if (key == "aux") {
+            if (value != "on" && value != "off") throw QueryError(key, "aux: must be on or off");
+            q.aux_layers = value == "on";
         } else if (key == "region") {
             q.region = parse_region(key, value);
         } else if (key == "wait") {
@@ -227,7 +241,7 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
                 std::string names;
                 for (const std::string& n : pm::render_setting_names()) names += (names.empty() ? "" : ", ") + n;
                 throw QueryError(key, "unknown parameter '" + key + "' (camera, eye, target, up, yfov, layer, "
-                                      "format, exposure, wait, quality, " + names + ")");
+                                      "format, exposure, tonemap, aux, wait, region, quality, " + names + ")");
             }
         }
     }

@@ -6,6 +6,7 @@
 #include "service_limits.hpp"
 
 #include <photonmap/frame.hpp>
+#include <photonmap/image_io.hpp>
 #include <photonmap/render.hpp>
 #include <photonmap/settings.hpp>
 
@@ -34,6 +35,9 @@ private:
 // whose photon part is the baseline that explicit fields override). Validated
 // by the library and against limits.max_photons.
 pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& limits);
+// POST /v1/scenes `name`: a label for people (the client sends the file name),
+// at most 200 bytes without control characters; "" when absent.
+std::string parse_scene_name(const QueryParams& query);
 
 // The scene's own camera N.
 struct SceneCamera {
@@ -56,6 +60,8 @@ struct FrameQuery {
     pm::Layer layer = pm::Layer::combined;
     ImageFormat format = ImageFormat::png;
     float exposure = 1.0f;      // PNG only
+    pm::ToneCurve tone = pm::ToneCurve::clip; // PNG only: tonemap=clip|aces
+    bool aux_layers = false;    // EXR only: aux=on adds albedo, normal, Z
     double wait_seconds = 10.0; // how long to wait for a build in progress
     std::optional<pm::PixelRegion> region; // region=x0,y0,x1,y1: only these pixels (a tile)
 };

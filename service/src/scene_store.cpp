@@ -65,6 +65,7 @@ nlohmann::json to_json(const StoredScene& s) {
             {"summary", s.summary},
             {"upload_bytes", s.upload_bytes},
             {"created", s.created},
+            {"name", s.name},
             {"format_version", 1}};
 }
 
@@ -75,6 +76,7 @@ StoredScene from_json(const nlohmann::json& j) {
     s.summary = j.at("summary");
     s.upload_bytes = j.at("upload_bytes").get<std::size_t>();
     s.created = j.value("created", "");
+    s.name = j.value("name", "");
     return s;
 }
 

@@ -40,6 +40,7 @@ struct StoredScene {
     nlohmann::json summary;        // effects, cameras, triangles, lights, warnings (scene_summary.hpp)
     std::size_t upload_bytes = 0;
     std::string created;           // ISO 8601 UTC
+    std::string name;              // the uploader's name for it (first upload's); may be empty
     std::string corrupt;           // why scene.bin fails its content hash; empty when sound
 };
 

@@ -76,6 +76,20 @@ TEST(QueryParams, NamesTheBadParameter) {
     EXPECT_EQ(bad_parameter({{"width", "64"}}, false), "width"); // not a photon setting
 }
 
+TEST(QueryParams, ToneCurveAuxLayersAndSceneNames) {
+    const pmd::FrameQuery q = pmd::parse_frame_query({{"tonemap", "aces"}, {"aux", "on"}, {"format", "exr"}}, {});
+    EXPECT_EQ(q.tone, pm::ToneCurve::aces);
+    EXPECT_TRUE(q.aux_layers);
+    EXPECT_EQ(bad_parameter({{"tonemap", "sepia"}}), "tonemap");
+    EXPECT_EQ(bad_parameter({{"aux", "yes"}}), "aux");
+    EXPECT_EQ(pmd::parse_scene_name({{"name", "my box.gltf"}, {"global_photons", "10"}}), "my box.gltf");
+    EXPECT_EQ(pmd::parse_scene_name({}), "");
+    EXPECT_THROW(pmd::parse_scene_name({{"name", "a\nb"}}), QueryError);
+    EXPECT_THROW(pmd::parse_scene_name({{"name", std::string(201, 'x')}}), QueryError);
+    // The photon query leaves `name` to parse_scene_name.
+    EXPECT_NO_THROW(pmd::parse_photon_query({{"name", "x"}}, {}));
+}
+
 TEST(QueryParams, RandomInputOnlyEverThrowsQueryError) {
     const std::vector<std::string> keys = {"width", "height", "spp", "eye", "target", "up", "yfov", "camera", "layer",
                                            "format", "wait", "seed", "caustic_radius", "quality", "global_photons",

@@ -50,6 +50,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
                        "body of " + std::to_string(req.body.size()) + " bytes exceeds the limit of " +
                            std::to_string(limits.max_body_bytes) + " (--max-body-bytes)");
     const pm::PhotonSettings settings = parse_photon_query(req.query, limits);
+    const std::string name = parse_scene_name(req.query); // kept from the first upload of these bytes
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size());
 
     // Refuse what would cost too much to parse or to load (JSON shape,
@@ -91,6 +92,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         stored.summary = summarize(*scene);
         stored.upload_bytes = bytes.size();
         stored.created = now_iso8601();
+        stored.name = name;
         const bool created = ctx.scenes.put(stored, bytes);
         if (created) {
             status = 202;
