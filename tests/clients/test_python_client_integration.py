@@ -151,3 +151,60 @@ def test_absent_layer_is_a_conflict_and_delete_removes(client):
         client.scene(up.id)
     with pytest.raises(NotFound):
         client.delete_scene(up.id)
+
+
+def test_names_are_stored_and_listed(client, ready_scene, scene_path):
+    # ready_scene was uploaded from its path: named after the file.
+    assert ready_scene["name"] == scene_path.name
+    up = client.upload_scene(empty_box(), name="my empty box", global_photons=2000, caustic_photons=2000)
+    assert up.scene["name"] == "my empty box"
+    listed = {s["id"]: s["name"] for s in client.scenes()}
+    assert listed[up.id] == "my empty box" and listed[ready_scene["id"]] == scene_path.name
+    with pytest.raises(BadRequest, match="name"):
+        client.upload_scene(empty_box(), name="bad\nname", global_photons=2001)
+
+
+def test_multi_file_gltf_is_packed_and_renders(client):
+    box = Path("/work/shared/external/gltf-sample-assets/Models/Box/glTF/Box.gltf")
+    if not box.is_file():
+        pytest.skip(f"{box} not found")
+    up = client.upload_scene(box, global_photons=2000, caustic_photons=2000)
+    assert up.scene["name"] == "Box.gltf"
+    client.wait_ready(up.id, timeout=60)
+    f = client.frame(up.id, width=32, height=32, spp=1)
+    assert png_size(f.data) == (32, 32)
+
+
+def test_to_numpy_from_exr_and_png_frames(client, ready_scene):
+    np = pytest.importorskip("numpy")
+    png = client.frame(ready_scene["id"], **SMALL_FRAME)
+    a = png.to_numpy()
+    assert a.shape == (64, 64, 3) and a.dtype == np.float32 and 0 <= a.min() and a.max() <= 1
+    pytest.importorskip("OpenEXR", reason="PyPI OpenEXR not installed (scripts/python-venv.sh)")
+    exr = client.frame(ready_scene["id"], format="exr", aux=True, **SMALL_FRAME)
+    b = exr.to_numpy()
+    assert b.shape == (64, 64, 3) and b.dtype == np.float32
+    # The same render: the PNG is the EXR clipped and quantised to 8-bit sRGB.
+    assert np.abs(np.clip(b, 0, 1) - a).max() < 0.02
+    assert exr.to_numpy("albedo").shape == (64, 64, 3) and exr.to_numpy("normal").shape == (64, 64, 3)
+    assert exr.to_numpy("Z").shape == (64, 64)
+    assert exr._repr_png_()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_quality_exposure_and_tonemap_reach_the_server(client, ready_scene):
+    sid = ready_scene["id"]
+    base = client.frame(sid, **SMALL_FRAME)
+    bright = client.frame(sid, exposure=4.0, **SMALL_FRAME)
+    filmic = client.frame(sid, exposure=4.0, tonemap="aces", **SMALL_FRAME)
+    assert len({base.data, bright.data, filmic.data}) == 3
+    q = client.frame(sid, quality="preview", width=32, height=32)
+    assert png_size(q.data) == (32, 32)
+
+
+def test_requests_share_one_keep_alive_connection(client, ready_scene):
+    client.health()
+    sock = client._local.conn.sock
+    assert sock is not None
+    for _ in range(3):
+        client.scene(ready_scene["id"])
+    assert client._local.conn.sock is sock

@@ -230,7 +230,7 @@ def test_upload_sends_bytes_type_and_settings(fake, tmp_path):
     up = c.upload_scene(f, global_photons=20000, caustics="off")
     assert up.id == "s1" and up.created and up.location == "/v1/scenes/s1"
     method, path, ctype, body = state.requests[-1]
-    assert (method, path, ctype, body) == ("POST", "/v1/scenes?global_photons=20000&caustics=off",
+    assert (method, path, ctype, body) == ("POST", "/v1/scenes?global_photons=20000&caustics=off&name=box.glb",
                                            "model/gltf-binary", b"glTF\x02\x00\x00\x00rest")
     with pytest.raises(ValueError, match="unknown photon setting"):
         c.upload_scene(b"{}", photons=3)

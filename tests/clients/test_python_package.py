@@ -38,6 +38,8 @@ def test_pip_installs_the_package_and_entry_point(tmp_path):
     out = subprocess.run([sys.executable, str(script), "--version"], capture_output=True, text=True, env=env,
                          timeout=30)
     assert out.returncode == 0 and "photonmap-client 0.1.0" in out.stdout
-    # Standard library only: the installed metadata names no dependency.
+    # Standard library only: every dependency the metadata names is of the optional [numpy] extra.
     meta = next(target.glob("photonmap_client-*.dist-info")) / "METADATA"
-    assert "Requires-Dist" not in meta.read_text()
+    requires = [line for line in meta.read_text().splitlines() if line.startswith("Requires-Dist")]
+    assert requires and all(line.replace('"', "'").endswith("extra == 'numpy'") for line in requires), requires
+    assert (target / "photonmap_client" / "py.typed").is_file()

@@ -5,19 +5,22 @@
     up = c.upload_scene("cornell-glass.gltf", global_photons=20_000, caustic_photons=50_000)
     c.wait_ready(up.id)
     c.frame(up.id, width=64, height=64).save("out.png")
+    rgb = c.frame(up.id, format="exr").to_numpy()   # float32 (H, W, 3), linear
 
-Standard library only. The HTTP contract is docs/api.md of the photonmap repository.
+Standard library only; ``to_numpy()`` needs the ``[numpy]`` extra (numpy +
+OpenEXR). The HTTP contract is docs/api.md of the photonmap repository.
 """
 
 __version__ = "0.1.0"
 
 from .errors import (ApiError, BadRequest, BuildFailed, BuildTimeout, Conflict,  # noqa: E402
                      InternalError, InvalidScene, MethodNotAllowed, NotFound, NotReady,
-                     PayloadTooLarge, PhotonmapError, QueueFull, ServerUnreachable,
-                     UnsupportedMediaType)
+                     OutOfMemory, PayloadTooLarge, PhotonmapError, QueueFull, RenderTimeout,
+                     ServerUnreachable, UnsupportedMediaType)
 from .client import (DEFAULT_SERVER, LAYERS, PHOTON_SETTINGS, RENDER_SETTINGS, Client,  # noqa: E402
                      Frame, Upload, parse_metrics, parse_server_timing)
 from .camera_path import orbit_poses, path_body_from_json  # noqa: E402
+from .glb_pack import pack_glb  # noqa: E402
 from .tiles import TiledFrame, render_tiled, tile_regions  # noqa: E402
 
 __all__ = [
@@ -26,5 +29,5 @@ __all__ = [
     "render_tiled", "tile_regions", "TiledFrame",
     "PhotonmapError", "ServerUnreachable", "BuildFailed", "BuildTimeout", "ApiError", "BadRequest",
     "NotFound", "MethodNotAllowed", "Conflict", "PayloadTooLarge", "UnsupportedMediaType",
-    "InvalidScene", "QueueFull", "NotReady", "InternalError",
+    "InvalidScene", "QueueFull", "NotReady", "InternalError", "RenderTimeout", "OutOfMemory", "pack_glb",
 ]

@@ -1,20 +1,22 @@
-"""HTTP client for photonmapd (the v1 contract in docs/api.md), on urllib only."""
+"""HTTP client for photonmapd (the v1 contract in docs/api.md), on the standard
+library only (http.client keep-alive connections)."""
 
 from __future__ import annotations
 
+import http.client
 import json
 import os
 import socket
+import threading
 import time
-import urllib.error
 import urllib.parse
-import urllib.request
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 
-from . import __version__
+from . import __version__, arrays, png_codec
 from .camera_path import format_vec3
+from .glb_pack import needs_packing, pack_glb
 from .errors import (ApiError, BuildFailed, BuildTimeout, NotReady, QueueFull,
                      ServerUnreachable, error_from_response)
 
@@ -23,6 +25,10 @@ DEFAULT_SERVER = "http://127.0.0.1:8080"
 #: PhotonSettings field names accepted as upload query parameters.
 PHOTON_SETTINGS = ("global_photons", "caustic_photons", "max_depth", "global_k", "global_radius",
                    "irradiance_stride", "seed", "caustics", "global_map", "quality")
+#: Quality presets (``quality=`` on uploads and frames).
+QUALITIES = ("preview", "default", "final")
+#: PNG tone curves (``tonemap=``): clip at 1, or the filmic ACES fit.
+TONE_CURVES = ("clip", "aces")
 #: RenderSettings field names accepted by the frame routes.
 RENDER_SETTINGS = ("width", "height", "spp", "gather_rays", "area_samples", "caustic_k",
                    "caustic_radius", "glossy_samples", "max_specular_depth", "seed")
@@ -59,6 +65,7 @@ class Frame:
     cache: str | None                       # "hit" | "miss" (X-Photonmap-Cache)
     server_timing: dict[str, float] = field(default_factory=dict)  # metric -> ms
     headers: dict[str, str] = field(default_factory=dict)
+    layer: str = "combined"                 # the layer a PNG frame shows (an EXR has them all)
 
     @property
     def format(self) -> str:
@@ -67,6 +74,35 @@ class Frame:
     def save(self, path: str | os.PathLike) -> None:
         with open(path, "wb") as f:
             f.write(self.data)
+
+    def to_numpy(self, layer: str = "combined"):
+        """The layer as a float32 ``(H, W, 3)`` numpy array of linear values.
+
+        From an EXR frame: the values as rendered, any layer of the file
+        (also ``albedo``, ``normal``, and ``Z`` as ``(H, W)`` with ``aux=True``).
+        From a PNG frame: its 8-bit sRGB pixels decoded back to linear (after
+        the server's exposure and tone curve). Needs the ``[numpy]`` extra.
+        """
+        if self.format == "exr":
+            return arrays.exr_to_numpy(self.data, layer)
+        if layer != self.layer:
+            raise ValueError(f"this PNG frame shows layer {self.layer!r}, not {layer!r}; "
+                             "fetch format='exr' for every layer")
+        return arrays.png_to_numpy(self.data)
+
+    def _repr_png_(self) -> bytes | None:
+        """Notebooks show the frame; an EXR as its combined layer, clipped, sRGB."""
+        if self.format == "png":
+            return self.data
+        try:
+            import numpy as np
+            rgb = self.to_numpy()
+        except ImportError:
+            return None
+        v = np.clip(np.nan_to_num(rgb, nan=0.0, posinf=1.0), 0.0, 1.0)
+        v = np.where(v <= 0.0031308, 12.92 * v, 1.055 * v ** (1 / 2.4) - 0.055)
+        px = np.round(v * 255).astype(np.uint8)
+        return png_codec.encode(px.shape[1], px.shape[0], 3, px.tobytes())
 
 
 def parse_server_timing(value: str | None) -> dict[str, float]:
@@ -139,8 +175,25 @@ def build_query(params: Mapping[str, object]) -> str:
 def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = None,
                  target: Sequence[float] | None = None, up: Sequence[float] | None = None,
                  yfov: float | None = None, layer: str | None = None, format: str | None = None,
-                 wait: float | None = None, **render_settings) -> dict[str, object]:
-    """Query parameters of the frame routes; checks what the client can check."""
+                 wait: float | None = None, quality: str | None = None, exposure: float | None = None,
+                 tonemap: str | None = None, aux: bool | None = None,
+                 region: Sequence[int] | None = None, **render_settings) -> dict[str, object]:
+    """Query parameters of the frame routes; checks what the client can check.
+
+    ``quality`` a preset (baseline for the render settings), ``exposure`` and
+    ``tonemap`` (clip|aces) shape a PNG, ``aux=True`` adds albedo/normal/Z to
+    an EXR, ``region=(x0, y0, x1, y1)`` asks for a tile of the frame.
+    """
+    if quality is not None and quality not in QUALITIES:
+        raise ValueError(f"unknown quality {quality!r}; one of {', '.join(QUALITIES)}")
+    if exposure is not None and not (isinstance(exposure, (int, float)) and 0 < exposure <= 1e6):
+        raise ValueError(f"exposure must be a number in (0, 1e6], got {exposure!r}")
+    if tonemap is not None and tonemap not in TONE_CURVES:
+        raise ValueError(f"unknown tonemap {tonemap!r}; one of {', '.join(TONE_CURVES)}")
+    if aux and format != "exr":
+        raise ValueError("aux layers come in EXR frames only: add format='exr'")
+    if region is not None and len(region) != 4:
+        raise ValueError("region is (x0, y0, x1, y1)")
     if camera is not None and (eye is not None or target is not None):
         raise ValueError("give either camera=N or eye/target, not both")
     if (eye is None) != (target is None):
@@ -157,16 +210,21 @@ def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = Non
     params: dict[str, object] = {"camera": camera, "eye": eye, "target": target, "up": up,
                                  "yfov": yfov}
     params.update(render_settings)
-    params.update({"layer": layer, "format": format, "wait": wait})
+    params.update({"layer": layer, "format": format, "wait": wait, "quality": quality, "exposure": exposure,
+                   "tonemap": tonemap, "aux": aux,
+                   "region": ",".join(str(int(v)) for v in region) if region is not None else None})
     return {k: v for k, v in params.items() if v is not None}
 
 
 class Client:
-    """A photonmapd client. Thread-safe: each request opens its own connection.
+    """A photonmapd client. Thread-safe: each thread keeps one keep-alive
+    connection to the server for all its requests (``close()`` ends them).
 
     ``retries``: how many times a request answered 429 (queue_full) or 503
-    (not_ready) is retried after the server's ``Retry-After`` (capped by
-    ``max_retry_wait`` seconds) before the typed error is raised.
+    (not_ready, busy, draining) is retried after the server's ``Retry-After``
+    (capped by ``max_retry_wait`` seconds) before the typed error is raised.
+    503 ``timeout`` (RenderTimeout) and ``out_of_memory`` (OutOfMemory) are
+    raised at once: the same request would fail the same way.
     """
 
     def __init__(self, server: str = DEFAULT_SERVER, *, timeout: float = 120.0, retries: int = 3,
@@ -175,13 +233,32 @@ class Client:
         self.timeout = timeout
         self.retries = retries
         self.max_retry_wait = max_retry_wait
+        parts = urllib.parse.urlsplit(self.server)
+        if parts.scheme not in ("http", "https") or not parts.hostname:
+            raise ValueError(f"server must be http(s)://host[:port], got {server!r}")
+        self._scheme, self._host, self._port, self._prefix = parts.scheme, parts.hostname, parts.port, parts.path
+        self._local = threading.local()
+        self._connections: list[http.client.HTTPConnection] = []
+        self._connections_lock = threading.Lock()
+
+    def close(self) -> None:
+        """Closes every keep-alive connection (they reopen on the next request)."""
+        with self._connections_lock:
+            for c in self._connections:
+                c.close()
+
+    def __enter__(self) -> "Client":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     # -- transport -----------------------------------------------------------------
     def request(self, method: str, path: str, *, query: Mapping[str, object] | None = None,
                 body: bytes | None = None, content_type: str | None = None,
                 retry: bool = True) -> Response:
         """One request; non-2xx answers raise the typed ApiError."""
-        url = self.server + path
+        url = self.server + path  # the prefix of self.server stays in the request target
         q = build_query(query or {})
         if q:
             url += "?" + q
@@ -196,22 +273,47 @@ class Client:
                 delay = e.retry_after if e.retry_after is not None else 0.5 * attempt
                 time.sleep(min(max(delay, 0.05), self.max_retry_wait))
 
+    def _connection(self) -> http.client.HTTPConnection:
+        conn = getattr(self._local, "conn", None)
+        if conn is None:
+            cls = http.client.HTTPSConnection if self._scheme == "https" else http.client.HTTPConnection
+            conn = cls(self._host, self._port, timeout=self.timeout)
+            self._local.conn = conn
+            with self._connections_lock:
+                self._connections.append(conn)
+        return conn
+
     def _send(self, method: str, url: str, body: bytes | None, content_type: str | None) -> Response:
         headers = {"User-Agent": f"photonmap_client/{__version__}", "Accept": "*/*"}
         if content_type:
             headers["Content-Type"] = content_type
-        req = urllib.request.Request(url, data=body, method=method, headers=headers)
-        try:
-            with urllib.request.urlopen(req, timeout=self.timeout) as r:
-                return Response(r.status, {k.lower(): v for k, v in r.headers.items()}, r.read())
-        except urllib.error.HTTPError as e:
-            data = e.read() if e.fp is not None else b""
-            raise error_from_response(e.code, data, method=method, url=url,
-                                      retry_after=e.headers.get("Retry-After") if e.headers else None) from None
-        except urllib.error.URLError as e:
-            raise ServerUnreachable(f"{method} {url}: {e.reason}") from None
-        except (socket.timeout, TimeoutError, ConnectionError) as e:
-            raise ServerUnreachable(f"{method} {url}: {e}") from None
+        parts = urllib.parse.urlsplit(url)
+        target = parts.path + ("?" + parts.query if parts.query else "")
+        for attempt in (0, 1):
+            conn = self._connection()
+            reused = conn.sock is not None
+            try:
+                conn.request(method, target, body=body, headers=headers)
+                resp = conn.getresponse()
+                data = resp.read()
+            except (http.client.RemoteDisconnected, ConnectionResetError, BrokenPipeError) as e:
+                conn.close()
+                # The server closed an idle keep-alive connection before reading this
+                # request: it never ran, so it is sent once more on a fresh connection.
+                if reused and attempt == 0:
+                    continue
+                raise ServerUnreachable(f"{method} {url}: {e}") from None
+            except (socket.timeout, TimeoutError, OSError, http.client.HTTPException) as e:
+                conn.close()
+                raise ServerUnreachable(f"{method} {url}: {e}") from None
+            if resp.will_close:
+                conn.close()
+            got = {k.lower(): v for k, v in resp.getheaders()}
+            if resp.status >= 400:
+                raise error_from_response(resp.status, data, method=method, url=url,
+                                          retry_after=got.get("retry-after"))
+            return Response(resp.status, got, data)
+        raise AssertionError("unreachable")
 
     # -- operations ------------------------------------------------------------------
     def health(self) -> dict:
@@ -226,23 +328,35 @@ class Client:
 
     # -- scenes ----------------------------------------------------------------------
     def upload_scene(self, scene: str | os.PathLike | bytes, *, content_type: str | None = None,
-                     **photon_settings) -> Upload:
-        """Posts a GLB / self-contained glTF (a file name or its bytes).
+                     name: str | None = None, **photon_settings) -> Upload:
+        """Posts a scene: a ``.glb`` or ``.gltf`` file name, or its bytes.
 
-        ``photon_settings`` are PhotonSettings fields (``global_photons=20000``,
-        ``caustics="off"``, ...); ``None`` values are left to the server.
+        A ``.gltf`` whose buffers or images are separate files is packed into
+        one GLB first (the server reads no files an upload names). ``name``
+        labels the scene in listings and the web viewer (default: the file
+        name). ``photon_settings`` are PhotonSettings fields
+        (``global_photons=20000``, ``caustics="off"``, ``quality="preview"``);
+        ``None`` values are left to the server.
         """
         unknown = set(photon_settings) - set(PHOTON_SETTINGS)
         if unknown:
             raise ValueError(f"unknown photon setting(s): {', '.join(sorted(unknown))}")
+        q = photon_settings.get("quality")
+        if q is not None and q not in QUALITIES:
+            raise ValueError(f"unknown quality {q!r}; one of {', '.join(QUALITIES)}")
         if isinstance(scene, (bytes, bytearray, memoryview)):
-            data, name = bytes(scene), None
+            data, path = bytes(scene), None
         else:
-            name = os.fspath(scene)
-            with open(name, "rb") as f:
+            path = os.fspath(scene)
+            with open(path, "rb") as f:
                 data = f.read()
-        ctype = content_type or scene_content_type(name, data)
-        r = self.request("POST", "/v1/scenes", query=photon_settings, body=data, content_type=ctype)
+            if name is None:
+                name = os.path.basename(path)
+            if path.lower().endswith(".gltf") and not content_type and _gltf_needs_packing(data):
+                data, path = pack_glb(path), path[:-5] + ".glb"
+        ctype = content_type or scene_content_type(path, data)
+        query = {**photon_settings, "name": name}
+        r = self.request("POST", "/v1/scenes", query=query, body=data, content_type=ctype)
         return Upload(r.json(), r.status == 202, r.headers.get("location"))
 
     def scenes(self) -> list[dict]:
@@ -283,7 +397,8 @@ class Client:
     def _frame(self, path: str, query: Mapping[str, object]) -> Frame:
         r = self.request("GET", path, query=query)
         return Frame(r.body, r.headers.get("content-type", ""), r.headers.get("x-photonmap-cache"),
-                     parse_server_timing(r.headers.get("server-timing")), r.headers)
+                     parse_server_timing(r.headers.get("server-timing")), r.headers,
+                     str(query.get("layer") or "combined"))
 
     # -- camera paths ----------------------------------------------------------------
     def create_path(self, scene_id: str, *, keyframes: Sequence[Mapping] | None = None,
@@ -347,11 +462,20 @@ class Client:
         return [results[i] for i in order]
 
 
+def _gltf_needs_packing(data: bytes) -> bool:
+    try:
+        doc = json.loads(data.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError):
+        return False  # the server names what is wrong with it
+    return isinstance(doc, dict) and needs_packing(doc)
+
+
 def _seg(s: str) -> str:
     """One URL path segment, escaped (an id never contains '/')."""
     return urllib.parse.quote(str(s), safe="")
 
 
-__all__ = ["Client", "Frame", "Upload", "Response", "ApiError", "DEFAULT_SERVER", "LAYERS",
+__all__ = ["Client", "Frame", "Upload", "Response", "ApiError", "DEFAULT_SERVER", "LAYERS", "QUALITIES",
+           "TONE_CURVES",
            "PHOTON_SETTINGS", "RENDER_SETTINGS", "build_query", "frame_params", "parse_metrics",
            "parse_server_timing", "scene_content_type"]

@@ -96,10 +96,23 @@ class InternalError(ApiError):
     code_name = "internal"
 
 
+class RenderTimeout(ApiError):
+    """503 ``timeout``: the frame took longer than the server's --request-timeout.
+    Not retried: the same request would take as long again."""
+    code_name = "timeout"
+
+
+class OutOfMemory(ApiError):
+    """503 ``out_of_memory``: the server could not allocate for this request.
+    Not retried: ask for fewer pixels or photons."""
+    code_name = "out_of_memory"
+
+
 _BY_CODE: dict[str, type[ApiError]] = {
     cls.code_name: cls
     for cls in (BadRequest, NotFound, MethodNotAllowed, Conflict, PayloadTooLarge,
-                UnsupportedMediaType, InvalidScene, QueueFull, NotReady, InternalError)
+                UnsupportedMediaType, InvalidScene, QueueFull, NotReady, InternalError, RenderTimeout,
+                OutOfMemory)
 }
 
 # When the body is not the documented JSON (a proxy in between, a crash),
