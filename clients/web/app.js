@@ -123,7 +123,7 @@ const state = {
   pollTimer: null,
   pollToken: 0,
   inFlight: false,
-  pending: null,        // {preview} of the newest wanted frame
+  pending: null,        // {stage} of the newest wanted frame: "preview" | "quick" | "full"
   lastUrl: null,
   seq: 0,
   objectUrl: null,
@@ -171,6 +171,7 @@ function setSceneInfo(scene) {
   dl.textContent = "";
   if (!scene) return;
   const rows = [["id", scene.id]];
+  if (scene.name) rows.unshift(["name", scene.name]);
   if (scene.triangles !== undefined) rows.push(["triangles", scene.triangles]);
   if (scene.lights) rows.push(["lights", scene.lights.map((l) => `${l.name || "?"} (${l.type})`).join(", ")]);
   if (scene.photons) {
@@ -252,7 +253,10 @@ function intInput(id, fallback) {
 // ---------------------------------------------------------------------------
 // Frames: at most one request in flight; the newest wish wins, so a fast drag
 // never queues a backlog of stale frames on the server.
-function frameUrl(preview) {
+// stage "preview": half size, 1 spp (while dragging); "quick": full size, 1 spp
+// (progressive refinement shows it first); "full": what the inputs ask for.
+function frameUrl(stage, format = "png") {
+  const preview = stage === "preview";
   const width = intInput("width", 256);
   const height = intInput("height", 256);
   const params = new URLSearchParams();
@@ -266,8 +270,15 @@ function frameUrl(preview) {
   }
   params.set("width", String(preview ? Math.max(8, Math.round(width / 2)) : width));
   params.set("height", String(preview ? Math.max(8, Math.round(height / 2)) : height));
-  params.set("spp", String(preview ? 1 : intInput("spp", 4)));
+  params.set("spp", String(stage === "full" ? intInput("spp", 4) : 1));
   params.set("layer", state.layer);
+  if (format === "exr") {
+    params.set("format", "exr"); // every layer, linear: no exposure or tone curve
+  } else {
+    const ev = Number($("exposure").value) || 0;
+    if (ev !== 0) params.set("exposure", String(+(2 ** ev).toFixed(6)));
+    if ($("filmic").checked) params.set("tonemap", "aces");
+  }
   params.set("wait", "10");
   // URLSearchParams writes "," as %2C; the server decodes both, bare is easier to read in logs.
   return `${sceneUrl(state.sceneId)}/frame?${params.toString().replace(/%2C/g, ",")}`;
@@ -275,7 +286,8 @@ function frameUrl(preview) {
 
 function requestFrame({ preview = false } = {}) {
   if (!state.sceneId || !state.scene || state.scene.status !== "ready") return;
-  state.pending = { preview: preview && $("preview").checked };
+  const progressive = $("progressive").checked && intInput("spp", 4) > 1;
+  state.pending = { stage: preview && $("preview").checked ? "preview" : progressive ? "quick" : "full" };
   showCamera();
   pump();
 }
@@ -284,8 +296,11 @@ async function pump() {
   if (state.inFlight || !state.pending) return;
   const wish = state.pending;
   state.pending = null;
-  const url = frameUrl(wish.preview);
-  if (url === state.lastUrl) return;
+  const url = frameUrl(wish.stage);
+  if (url === state.lastUrl) {
+    if (wish.stage === "quick") { state.pending = state.pending || { stage: "full" }; pump(); }
+    return;
+  }
   state.inFlight = true;
   $("busy").hidden = false;
   const t0 = performance.now();
@@ -294,9 +309,12 @@ async function pump() {
     const response = await api(url);
     const blob = await response.blob();
     const roundTrip = performance.now() - t0;
-    await showFrame(blob, layer, response.headers, roundTrip);
+    await showFrame(blob, layer, response.headers, roundTrip, wish.stage, url);
     state.lastUrl = url;
     showError(null);
+    // Progressive refinement: the full frame follows unless a newer wish came meanwhile.
+    if (wish.stage === "quick") state.pending = state.pending || { stage: "full" };
+    if (wish.stage === "full") setDownloads();
   } catch (err) {
     if (err instanceof ApiError && (err.status === 429 || err.status === 503)) {
       // Busy or still building: try again after the server's hint.
@@ -308,7 +326,7 @@ async function pump() {
         const button = document.querySelector(`#layers button[data-layer="${layer}"]`);
         if (button) button.disabled = true;
         if (state.layer === layer) selectLayer("combined", false);
-        state.pending = state.pending || { preview: false };
+        state.pending = state.pending || { stage: "full" };
       }
       showError(err);
     }
@@ -319,7 +337,7 @@ async function pump() {
   pump();
 }
 
-function showFrame(blob, layer, headers, roundTrip) {
+function showFrame(blob, layer, headers, roundTrip, stage, frameUrl) {
   return new Promise((resolve, reject) => {
     const img = $("frame");
     const url = URL.createObjectURL(blob);
@@ -329,6 +347,8 @@ function showFrame(blob, layer, headers, roundTrip) {
       state.seq += 1;
       img.dataset.seq = String(state.seq);
       img.dataset.layer = layer;
+      img.dataset.stage = stage;
+      img.dataset.url = frameUrl; // the request this image answers
       $("placeholder").hidden = true;
       resolve();
     };
@@ -345,6 +365,36 @@ function showFrame(blob, layer, headers, roundTrip) {
     $("timing").textContent = formatServerTiming(headers.get("Server-Timing"));
     $("roundtrip").textContent = `${roundTrip.toFixed(0)} ms`;
   });
+}
+
+// The download links fetch the frame on screen again as PNG and as EXR.
+function setDownloads() {
+  const name = `${(state.scene && state.scene.name || state.sceneId || "frame").replace(/\.(gltf|glb)$/i, "")}-${state.layer}`;
+  for (const [id, format] of [["download-png", "png"], ["download-exr", "exr"]]) {
+    const a = $(id);
+    a.href = frameUrl("full", format);
+    a.download = `${name}.${format}`;
+    a.classList.remove("disabled");
+  }
+}
+
+// Nothing of the previous scene stays on screen (after a failed upload, say).
+function clearView() {
+  const img = $("frame");
+  img.removeAttribute("src");
+  img.dataset.layer = "";
+  img.dataset.stage = "";
+  if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
+  state.objectUrl = null;
+  $("placeholder").hidden = false;
+  for (const id of ["timing", "roundtrip", "cache"]) $(id).textContent = "–";
+  $("cache").className = "badge";
+  for (const id of ["download-png", "download-exr"]) {
+    $(id).removeAttribute("href");
+    $(id).classList.add("disabled");
+  }
+  $("scene-select").value = "";
+  openScene(null);
 }
 
 function formatServerTiming(value) {
@@ -377,6 +427,7 @@ async function upload() {
       const v = $(id).value.trim();
       if (v !== "") params.set(key, v);
     }
+    params.set("name", file.name);
     setBuildStatus({ status: "uploading", progress: 0 });
     const response = await api(`v1/scenes?${params}`, {
       method: "POST", body: bytes, headers: { "Content-Type": contentType(file) },
@@ -387,6 +438,7 @@ async function upload() {
     await refreshScenes(scene.id);
     openScene(scene.id, scene);
   } catch (err) {
+    clearView();
     showError(err);
     setBuildStatus(null);
   } finally {
@@ -402,8 +454,10 @@ async function refreshScenes(selectId) {
     select.textContent = "";
     select.append(new Option(scenes.length ? "—" : "(none uploaded)", ""));
     for (const s of scenes) {
-      const label = `${s.id} · ${s.status}${s.triangles !== undefined ? ` · ${s.triangles} tris` : ""}`;
-      select.append(new Option(label, s.id));
+      const label = `${s.name || s.id} · ${s.status}${s.triangles !== undefined ? ` · ${s.triangles} tris` : ""}`;
+      const option = new Option(label, s.id);
+      option.title = s.id;
+      select.append(option);
     }
     select.value = scenes.some((s) => s.id === keep) ? keep : "";
   } catch (err) {
@@ -546,7 +600,10 @@ function init() {
   $("scene-select").addEventListener("change", (e) => openScene(e.target.value || null));
   for (const button of document.querySelectorAll("#layers button"))
     button.addEventListener("click", () => { if (!button.disabled) selectLayer(button.dataset.layer); });
-  for (const id of ["width", "height", "spp"]) $(id).addEventListener("change", () => requestFrame());
+  for (const id of ["width", "height", "spp", "filmic", "progressive"]) $(id).addEventListener("change", () => requestFrame());
+  const showExposure = () => { $("exposure-value").textContent = `${$("exposure").value} EV`; };
+  $("exposure").addEventListener("input", showExposure);
+  $("exposure").addEventListener("change", () => { showExposure(); requestFrame(); });
   $("reset-camera").addEventListener("click", () => {
     const view = state.sceneId && recallView(state.sceneId);
     if (view) state.orbit = new Orbit(view);

@@ -238,7 +238,92 @@ def test_glb_upload_reads_the_camera_from_the_binary_container(browser, scene_pa
     assert severe_console_errors(browser) == []
 
 
+def test_favicon_and_scene_names_in_the_picker(browser, web_server):
+    import urllib.request
+    href = browser.execute_script("return document.querySelector('link[rel=icon]').href")
+    with urllib.request.urlopen(href, timeout=10) as r:
+        assert r.status == 200 and b"<svg" in r.read()
+    select = Select(browser.find_element(By.ID, "scene-select"))
+    labels = [o.text for o in select.options]
+    # Uploaded from this browser (file names) and by the client (its file name).
+    assert any(t.startswith("cornell-glass.glb ·") for t in labels), labels
+    assert any(t.startswith("cornell-glass.gltf ·") for t in labels), labels
+    assert any(t.startswith("cornell-empty.gltf ·") for t in labels), labels
+    assert select.first_selected_option.text.startswith("cornell-glass.glb")
+
+
+def _set_range(driver, element_id, value):
+    driver.execute_script("const e = document.getElementById(arguments[0]); e.value = arguments[1];"
+                          "e.dispatchEvent(new Event('input')); e.dispatchEvent(new Event('change'));",
+                          element_id, str(value))
+
+
+def test_exposure_slider_and_filmic_curve(browser):
+    before = seq(browser)
+    _set_range(browser, "exposure", 1)
+    assert browser.find_element(By.ID, "exposure-value").text == "1 EV"
+    wait(browser, lambda d: seq(d) > before and "exposure=2" in frame_url(d), FRAME_TIMEOUT, "the brighter frame")
+    before = seq(browser)
+    browser.find_element(By.ID, "filmic").click()
+    wait(browser, lambda d: seq(d) > before and "tonemap=aces" in frame_url(d), FRAME_TIMEOUT, "the filmic frame")
+    browser.find_element(By.ID, "filmic").click()
+    _set_range(browser, "exposure", 0)
+    wait(browser, lambda d: "exposure=" not in frame_url(d) and "tonemap=" not in frame_url(d), FRAME_TIMEOUT,
+         "the frame back at 0 EV")
+
+
+def test_progressive_refinement_quick_frame_then_full(browser):
+    def shown(d):
+        return d.execute_script("return window.__shown")
+
+    def wait_shown(cond, what):
+        try:
+            WebDriverWait(browser, 2 * FRAME_TIMEOUT, poll_frequency=0.1).until(lambda d: cond(shown(d)))
+        except TimeoutException:
+            pytest.fail(f"timed out waiting for {what}; frames shown {shown(browser)}")
+
+    # Record every frame shown: its stage and the request it answers.
+    browser.execute_script("""
+        window.__shown = [];
+        const img = document.getElementById('frame');
+        new MutationObserver(() => window.__shown.push([img.dataset.stage, img.dataset.url]))
+          .observe(img, {attributes: true, attributeFilter: ['data-seq']});""")
+    _set_range(browser, "spp", 4)  # (the 1-spp frame of this view is on screen already)
+    wait_shown(lambda s: any(st == "full" and "spp=4" in u for st, u in s), "the 4-spp frame")
+    # A new view (another layer): first a quick 1-spp frame, then the full 4-spp one.
+    browser.execute_script("window.__shown = []")
+    browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="direct"]').click()
+    wait_shown(lambda s: any(st == "full" and "layer=direct" in u for st, u in s), "the full direct frame")
+    stages = shown(browser)
+    assert stages[0][0] == "quick" and "spp=1" in stages[0][1] and "layer=direct" in stages[0][1], stages
+    assert "width=64" in stages[0][1]  # full size, fewer samples
+    assert stages[-1][0] == "full" and "spp=4" in stages[-1][1], stages
+    assert browser.find_element(By.ID, "frame").get_attribute("data-stage") == "full"
+    browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="combined"]').click()
+    wait_shown(lambda s: any(st == "full" and "layer=combined" in u for st, u in s), "the full combined frame")
+
+
+def test_download_links_give_png_and_exr(browser):
+    png = browser.find_element(By.ID, "download-png")
+    exr = browser.find_element(By.ID, "download-exr")
+    assert "disabled" not in png.get_attribute("class")
+    assert png.get_attribute("download").endswith(".png") and exr.get_attribute("download").endswith(".exr")
+    assert "format=exr" in exr.get_attribute("href") and "format=" not in png.get_attribute("href")
+    # Fetch both as the browser would.
+    got = browser.execute_async_script("""
+        const done = arguments[arguments.length - 1];
+        Promise.all(['download-png', 'download-exr'].map(async (id) => {
+          const r = await fetch(document.getElementById(id).href);
+          const b = new Uint8Array(await r.arrayBuffer());
+          return [r.status, r.headers.get('Content-Type'), Array.from(b.slice(0, 4))];
+        })).then(done, (e) => done(String(e)));""")
+    assert got[0][0] == 200 and got[0][1] == "image/png" and got[0][2] == [0x89, 0x50, 0x4E, 0x47], got
+    assert got[1][0] == 200 and "exr" in got[1][1] and got[1][2] == [0x76, 0x2F, 0x31, 0x01], got
+
+
 def test_bad_upload_shows_the_server_error(browser, tmp_path):
+    browser.set_window_size(1200, 800)
+    assert browser.find_element(By.ID, "frame").get_attribute("src")  # a frame is on screen
     bogus = tmp_path / "notes.txt"
     bogus.write_text("not a scene")
     browser.find_element(By.ID, "scene-file").send_keys(str(bogus))
@@ -246,3 +331,12 @@ def test_bad_upload_shows_the_server_error(browser, tmp_path):
     box = browser.find_element(By.ID, "error")
     wait(browser, lambda d: box.is_displayed() and box.text, 15, "the error box")
     assert box.get_attribute("data-code") == "unsupported_media_type", box.text
+    # In view at 1200x800 without scrolling.
+    top, bottom, inner = browser.execute_script(
+        "const r = document.getElementById('error').getBoundingClientRect(); return [r.top, r.bottom, innerHeight];")
+    assert 0 <= top and bottom <= inner, (top, bottom, inner)
+    # The previous scene's image and info are gone.
+    assert not browser.find_element(By.ID, "frame").get_attribute("src")
+    assert browser.find_element(By.ID, "placeholder").is_displayed()
+    assert browser.find_element(By.ID, "scene-info").text == ""
+    assert "disabled" in browser.find_element(By.ID, "download-png").get_attribute("class")
