@@ -125,15 +125,15 @@ int run_render(const pm::cli::RenderCommand& cmd) {
     const pm::PhotonMapStats& ms = maps->stats();
     phases.insert(phases.end(), ms.timings.begin(), ms.timings.end());
     if (!cmd.path.empty()) return render_path(cmd, *scene, *maps, progress);
+    pm::RenderOptions ro{progress, &cancel, cmd.threads};
+    ro.aux_layers = cmd.aux;
     if (!png.empty()) {
-        const auto planned = pm::planned_layers(*scene, *maps);
+        const auto planned = pm::planned_layers(*scene, *maps, ro);
         if (std::find(planned.begin(), planned.end(), png_layer) == planned.end())
             throw pm::SettingsError("--png-layer " + cmd.png_layer +
                                     ": the scene does not call for this layer (photonmap info shows its effects)");
     }
 
-    pm::RenderOptions ro{progress, &cancel, cmd.threads};
-    ro.aux_layers = cmd.aux;
     const pm::Frame frame = pm::render(*scene, *maps, camera, cmd.render, ro);
     phases.insert(phases.end(), frame.timings.begin(), frame.timings.end());
 

@@ -65,13 +65,22 @@ Imath::M44f world_to_camera(const Camera& c) {
 }
 
 // NDC: (0, 0) the top-left and (1, 1) the bottom-right corner of the display
-// window, after the homogeneous divide (w = camera z).
+// window, after the homogeneous divide (perspective: w = camera z; orthographic: w = 1).
 Imath::M44f world_to_ndc(const Camera& c, int width, int height) {
-    const float t = std::tan(0.5f * c.yfov), aspect = float(width) / float(height);
-    Imath::M44f p(0.5f / (t * aspect), 0.0f, 0.0f, 0.0f, //
-                  0.0f, -0.5f / t, 0.0f, 0.0f,           //
-                  0.5f, 0.5f, 1.0f, 1.0f,                //
-                  0.0f, 0.0f, 0.0f, 0.0f);
+    const float aspect = float(width) / float(height);
+    if (c.ymag > 0.0f) {
+        const float sy = 0.5f / c.ymag, sx = sy / aspect;
+        const Imath::M44f o(sx, 0.0f, 0.0f, 0.0f, //
+                            0.0f, -sy, 0.0f, 0.0f, //
+                            0.0f, 0.0f, 1.0f, 0.0f, //
+                            0.5f, 0.5f, 0.0f, 1.0f);
+        return world_to_camera(c) * o;
+    }
+    const float t = std::tan(0.5f * c.yfov);
+    const Imath::M44f p(0.5f / (t * aspect), 0.0f, 0.0f, 0.0f, //
+                        0.0f, -0.5f / t, 0.0f, 0.0f,           //
+                        0.5f, 0.5f, 1.0f, 1.0f,                //
+                        0.0f, 0.0f, 0.0f, 0.0f);
     return world_to_camera(c) * p;
 }
 
@@ -95,7 +104,8 @@ void add_metadata(Imf::Header& header, const Frame& frame, const ExrMetadata& me
     Imf::addWorldToCamera(header, world_to_camera(frame.camera));
     // NDC of the whole frame (a region frame is a window of it).
     Imf::addWorldToNDC(header, world_to_ndc(frame.camera, frame.settings.width, frame.settings.height));
-    header.insert("photonmap.camera.yfov", Imf::FloatAttribute(frame.camera.yfov));
+    if (frame.camera.ymag > 0.0f) header.insert("photonmap.camera.ymag", Imf::FloatAttribute(frame.camera.ymag));
+    else header.insert("photonmap.camera.yfov", Imf::FloatAttribute(frame.camera.yfov));
     if (!frame.camera.name.empty()) header.insert("photonmap.camera.name", Imf::StringAttribute(frame.camera.name));
     if (!meta.scene_id.empty()) header.insert("photonmap.scene_id", Imf::StringAttribute(meta.scene_id));
     add_settings(header, "photonmap.render", to_json(frame.settings));
