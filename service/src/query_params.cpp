@@ -1,5 +1,7 @@
 #include "query_params.hpp"
 
+#include <algorithm>
+
 #include <photonmap/error.hpp>
 #include <photonmap/quality.hpp>
 #include <photonmap/settings_io.hpp>
@@ -274,9 +276,9 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
     if (q.render.spp > limits.max_spp)
         throw QueryError("spp", "spp: " + std::to_string(q.render.spp) + " exceeds the limit of " +
                                     std::to_string(limits.max_spp) + " (--max-spp)");
-    if (q.render.max_spp > limits.max_spp)
-        throw QueryError("max_spp", "max_spp: " + std::to_string(q.render.max_spp) + " exceeds the limit of " +
-                                        std::to_string(limits.max_spp) + " (--max-spp)");
+    // The adaptive pass's ceiling (17 by default) is capped at --max-spp
+    // rather than refused: a request within the spp limit stays valid.
+    q.render.max_spp = std::min(q.render.max_spp, limits.max_spp);
     if (q.wait_seconds > limits.max_wait_seconds) q.wait_seconds = limits.max_wait_seconds;
     return q;
 }

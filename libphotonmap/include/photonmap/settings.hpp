@@ -35,16 +35,17 @@ struct PhotonSettings {
 struct RenderSettings {
     int width = 512;
     int height = 512;
-    // Jittered, stratified camera samples per pixel. Many camera samples with
-    // few gather rays each beat few samples with many gather rays: edges and
-    // the light's outline dominate the error (see README "Accuracy vs time").
-    int spp = 16;
+    // Jittered, stratified camera samples per pixel in the first pass. The
+    // defaults equal the "default" preset: 1 sample everywhere, up to 17 where
+    // the adaptive pass sees an edge or noise (the light's outline and its
+    // reflections dominate the error; README "Performance").
+    int spp = 1;
     // Adaptive sampling: a pixel whose samples disagree (standard error of its
     // mean above adaptive_error, in linear radiance) takes further batches of
     // `spp` samples, up to max_spp in all. max_spp <= spp: uniform spp. The
     // decision uses only the pixel's own samples, so images stay deterministic.
-    int max_spp = 0;
-    double adaptive_error = 0.01;
+    int max_spp = 17;
+    double adaptive_error = 0.02;
     // Final-gather rays per camera sample at the first diffuse hit.
     int gather_rays = 4;
     // Shadow rays per area light per camera sample.
