@@ -1,5 +1,7 @@
 #include "bench_grid.hpp"
 
+#include <photonmap/quality.hpp>
+
 
 #include <functional>
 #include <sstream>
@@ -44,6 +46,13 @@ std::vector<Config> full_grid() {
     const Rung ladder[] = {{20'000, 100'000, 1, 1},     {50'000, 300'000, 4, 1},   {50'000, 500'000, 4, 2},
                            {100'000, 1'000'000, 9, 2},  {200'000, 2'000'000, 16, 4}, {300'000, 3'000'000, 25, 4},
                            {500'000, 5'000'000, 36, 8}};
+    // The quality presets as pm::apply_quality sets them (adaptive sampling included).
+    int q = 0;
+    for (const std::string& name : pm::quality_names()) {
+        Config c{"quality=" + name, "quality", double(q++), {}, {}};
+        pm::apply_quality(name, c.photons, c.render);
+        g.push_back(c);
+    }
     int i = 0;
     for (const Rung& r : ladder) {
         Config c{label("ladder", i), "ladder", double(i), {}, {}};
