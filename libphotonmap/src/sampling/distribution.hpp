@@ -1,6 +1,7 @@
 #pragma once
 // A discrete distribution over n items by weight, sampled by inverting its CDF.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -26,6 +27,14 @@ public:
         std::size_t i = std::size_t(std::max<std::ptrdiff_t>(0, (it - m_cdf.begin()) - 1));
         i = std::min(i, size() - 1);
         while (i + 1 < size() && pmf(i) <= 0.0) ++i; // skip zero-weight items at the boundary
+        return i;
+    }
+    // As sample(), and `within` receives where u fell inside the item's share,
+    // in [0, 1): the continuous piecewise-constant inversion (Distribution2D).
+    std::size_t sample(double u, double& within) const {
+        const std::size_t i = sample(u);
+        const double p = pmf(i);
+        within = p > 0.0 ? std::clamp((u - m_cdf[i]) / p, 0.0, std::nextafter(1.0, 0.0)) : 0.5;
         return i;
     }
 
