@@ -5,6 +5,8 @@
 #include <photonmap/settings_io.hpp>
 #include <photonmap/version.hpp>
 
+#include "hdr_image.hpp"
+
 #include <ImfArray.h>
 #include <ImfChannelList.h>
 #include <ImfDoubleAttribute.h>
@@ -23,6 +25,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -172,6 +175,46 @@ void write_frame(const Frame& frame, const ExrOptions& options, Imf::OStream& st
     file.writePixels(frame.height);
 }
 
+// Reads an EXR's image bytes from memory (an environment image inside a GLB).
+class MemoryIStream : public Imf::IStream {
+public:
+    explicit MemoryIStream(std::span<const unsigned char> bytes) : Imf::IStream("memory"), m_bytes(bytes) {}
+    bool read(char c[], int n) override {
+        if (n < 0 || m_pos + std::size_t(n) > m_bytes.size()) throw ImageError("EXR data ends early");
+        std::memcpy(c, m_bytes.data() + m_pos, std::size_t(n));
+        m_pos += std::size_t(n);
+        return m_pos < m_bytes.size();
+    }
+    uint64_t tellg() override { return m_pos; }
+    void seekg(uint64_t pos) override { m_pos = std::size_t(std::min<uint64_t>(pos, m_bytes.size())); }
+
+private:
+    std::span<const unsigned char> m_bytes;
+    std::size_t m_pos = 0;
+};
+
+// The RGB (or "<layer>.RGB") channels of an open EXR as floats.
+Image read_rgb(Imf::InputFile& file, const std::string& layer, const std::string& name) {
+    const Imath::Box2i dw = file.header().dataWindow();
+    const long long lw = (long long)dw.max.x - dw.min.x + 1, lh = (long long)dw.max.y - dw.min.y + 1;
+    if (lw <= 0 || lh <= 0 || lw * lh > (1LL << 28)) throw ImageError(name + ": unsupported EXR size");
+    const int w = int(lw), h = int(lh);
+    Image img(w, h);
+    Imf::FrameBuffer fb;
+    const std::size_t xs = 3 * sizeof(float), ys = xs * std::size_t(w);
+    const char* names[] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+        const std::string channel = layer.empty() ? names[c] : layer + "." + names[c];
+        if (!file.header().channels().findChannel(channel)) throw ImageError(name + ": no channel " + channel);
+        char* base = (char*)(img.rgb.data() + c) - std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(xs) -
+                     std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(ys);
+        fb.insert(channel, Imf::Slice(Imf::FLOAT, base, xs, ys));
+    }
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return img;
+}
+
 } // namespace
 
 std::vector<unsigned char> encode_exr(const Frame& frame, const ExrOptions& options) {
@@ -200,28 +243,28 @@ void write_exr(const Frame& frame, const std::filesystem::path& path, const ExrO
 Image read_exr(const std::filesystem::path& path, const std::string& layer) {
     try {
         Imf::InputFile file(path.string().c_str());
-        const Imath::Box2i dw = file.header().dataWindow();
-        const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-        Image img(w, h);
-        Imf::FrameBuffer fb;
-        const std::size_t xs = 3 * sizeof(float), ys = xs * std::size_t(w);
-        const char* names[] = {"R", "G", "B"};
-        for (int c = 0; c < 3; ++c) {
-            const std::string name = layer.empty() ? names[c] : layer + "." + names[c];
-            if (!file.header().channels().findChannel(name))
-                throw ImageError(path.string() + ": no channel " + name);
-            char* base = (char*)(img.rgb.data() + c) - std::ptrdiff_t(dw.min.x) * std::ptrdiff_t(xs) -
-                         std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(ys);
-            fb.insert(name, Imf::Slice(Imf::FLOAT, base, xs, ys));
-        }
-        file.setFrameBuffer(fb);
-        file.readPixels(dw.min.y, dw.max.y);
-        return img;
+        return read_rgb(file, layer, path.string());
     } catch (const ImageError&) {
         throw;
     } catch (const std::exception& e) {
         throw ImageError(path.string() + ": " + e.what());
     }
 }
+
+namespace detail {
+
+Image decode_exr(std::span<const unsigned char> bytes, const std::string& name) {
+    try {
+        MemoryIStream stream(bytes);
+        Imf::InputFile file(stream);
+        return read_rgb(file, "", name);
+    } catch (const ImageError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw ImageError(name + ": " + e.what());
+    }
+}
+
+} // namespace detail
 
 } // namespace pm
