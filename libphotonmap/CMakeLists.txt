@@ -39,6 +39,7 @@ add_library(photonmap SHARED
   src/gltf/gltf_validation_context.cpp
   src/gltf/material_mapping.cpp
   src/image/exr.cpp
+  src/image/hdr_image.cpp
   src/image/image_metrics.cpp
   src/image/png.cpp
   src/image/regions.cpp
@@ -47,10 +48,13 @@ add_library(photonmap SHARED
   src/photons/photon_tracer.cpp
   src/photons/radiance_estimate.cpp
   src/render/aux_layers.cpp
+  src/render/environment_direct.cpp
   src/render/integrator.cpp
   src/render/integrator_cache.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
+  src/scene/environment_light.cpp
+  src/scene/environment_map.cpp
   src/scene/light_sampling.cpp
   src/scene/material.cpp
   src/scene/scene.cpp
@@ -75,7 +79,7 @@ target_include_directories(photonmap_internal INTERFACE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(photonmap_internal INTERFACE photonmap TBB::tbb)
 
 add_executable(photonmap_cli cli/main.cpp cli/arguments.cpp cli/interrupt.cpp cli/output_paths.cpp
-  cli/progress_bar.cpp cli/scene_report.cpp)
+  cli/progress_bar.cpp cli/scene_report.cpp cli/scene_flags.cpp)
 set_target_properties(photonmap_cli PROPERTIES OUTPUT_NAME photonmap)
 target_link_libraries(photonmap_cli PRIVATE photonmap)
 # The installed CLI finds libphotonmap.so in <prefix>/lib without LD_LIBRARY_PATH.

@@ -1,4 +1,5 @@
 #include "arguments.hpp"
+#include "scene_flags.hpp"
 
 #include <photonmap/error.hpp>
 #include <photonmap/frame.hpp>
@@ -190,6 +191,17 @@ const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
                   rc.threads.threads = int(parse_count(f, v, "a thread count"));
               }},
          }},
+        {"Lights (README \"Environment light and the default light\")",
+         {
+             {"--environment", "R,G,B|FILE", "an environment light around the scene: a constant radiance "
+                                             "(one number: grey) or an equirectangular .hdr/.exr image",
+              [](RenderCommand& rc, auto& f, auto& v) { apply_scene_flag(rc.load, f, v); }},
+             {"--environment-scale", "S|R,G,B", "factor on the environment image",
+              [](RenderCommand& rc, auto& f, auto& v) { apply_scene_flag(rc.load, f, v); }},
+             {"--no-default-light", "", "a scene with no light stays black (default: it gets a uniform white "
+                                        "environment of radiance 1, with a warning)",
+              [](RenderCommand& rc, auto& f, auto&) { apply_scene_flag(rc.load, f, ""); }},
+         }},
         {"Comparison",
          {
              {"--reference", "REF.exr", "print RMSE and relative MSE of combined against this EXR",
@@ -236,7 +248,7 @@ bool is_help(const std::string& a) { return a == "--help" || a == "-h"; }
 std::string usage() {
     return R"(usage:
   photonmap render SCENE [options]   render a glTF/GLB scene to EXR + PNG
-  photonmap info SCENE               lights, materials and the effects the scene calls for
+  photonmap info SCENE [lights]      lights, materials and the effects the scene calls for
   photonmap help [COMMAND]           this text, or every option of one command
   photonmap --version
 
@@ -247,11 +259,12 @@ Exit codes: 0 ok, 2 bad scene, 64 bad arguments, 130 interrupted (Ctrl-C), 1 any
 
 std::string command_help(const std::string& command) {
     if (command == "info")
-        return "usage: photonmap info SCENE\n\n"
+        return "usage: photonmap info SCENE [--environment R,G,B|FILE] [--environment-scale S] [--no-default-light]\n\n"
                "Prints the scene's size, its warnings, every light (type, emitted power in W), every material\n"
                "(name, the method's d/s/t weights at normal incidence, roughness, metallic, base colour, IOR,\n"
                "transmission, emission) and the effects\n"
-               "analysis that decides which photon maps and layers a render builds.\n";
+               "analysis that decides which photon maps and layers a render builds.\n\n" +
+               std::string(scene_flags_usage());
     if (command != "render") throw SettingsError("help: unknown command '" + command + "' (render, info)");
     std::string out = "usage: photonmap render SCENE [options]\n\n"
                       "Renders SCENE (.gltf or .glb) with photon mapping: a multi-layer EXR and a PNG.\n"
@@ -286,8 +299,15 @@ Command parse_arguments(int argc, char** argv) {
             return cmd;
         }
     if (args[0] == "info") {
-        if (args.size() != 2) throw SettingsError("info takes exactly one SCENE (photonmap info --help)");
-        cmd.info = InfoCommand{args[1]};
+        InfoCommand ic;
+        for (std::size_t i = 1; i < args.size(); ++i) {
+            if (parse_scene_flag(args, i, ic.load)) continue; // --environment, --no-default-light
+            if (!ic.scene.empty() || args[i].starts_with("-"))
+                throw SettingsError("info takes exactly one SCENE (photonmap info --help)");
+            ic.scene = args[i];
+        }
+        if (ic.scene.empty()) throw SettingsError("info takes exactly one SCENE (photonmap info --help)");
+        cmd.info = ic;
         return cmd;
     }
     if (args[0] != "render") throw SettingsError("unknown command '" + args[0] + "'\n" + usage());

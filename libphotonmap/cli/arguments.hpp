@@ -1,6 +1,7 @@
 #pragma once
 // Command-line parsing for `photonmap`: flags map onto the library's settings.
 #include <photonmap/image_io.hpp>
+#include <photonmap/scene.hpp>
 #include <photonmap/settings.hpp>
 
 #include <glm/vec3.hpp>
@@ -29,6 +30,7 @@ struct RenderCommand {
     std::string path;         // camera path JSON: render every frame of it with one set of maps
     std::size_t camera = 0;
     CameraOverride look;
+    LoadOptions load;         // --environment, --no-default-light (scene_flags.hpp)
     PhotonSettings photons;
     RenderSettings render;
     ThreadSettings threads;
@@ -37,6 +39,7 @@ struct RenderCommand {
 
 struct InfoCommand {
     std::string scene;
+    LoadOptions load;
 };
 
 struct Command {

@@ -22,7 +22,7 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 int run_info(const pm::cli::InfoCommand& cmd) {
-    const auto scene = pm::Scene::load(cmd.scene);
+    const auto scene = pm::Scene::load(cmd.scene, cmd.load);
     pm::cli::print_scene(*scene);
     pm::cli::print_lights(*scene);
     pm::cli::print_materials(*scene);
@@ -111,7 +111,7 @@ int run_render(const pm::cli::RenderCommand& cmd) {
 
     pm::PhaseTimings phases;
     auto t0 = Clock::now();
-    const auto scene = pm::Scene::load(cmd.scene);
+    const auto scene = pm::Scene::load(cmd.scene, cmd.load);
     phases.push_back({"scene load + BVH", seconds_since(t0)});
     const pm::Camera camera = pick_camera(*scene, cmd);
     if (!cmd.quiet) {

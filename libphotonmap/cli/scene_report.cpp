@@ -5,8 +5,9 @@
 namespace pm::cli {
 
 void print_scene(const Scene& scene) {
-    std::fprintf(stderr, "scene: %zu triangles, %zu materials, %zu lights, %zu cameras\n", scene.triangle_count(),
-                 scene.materials().size(), scene.lights().size(), scene.cameras().size());
+    std::fprintf(stderr, "scene: %zu triangles, %zu materials, %zu lights, %zu cameras%s\n", scene.triangle_count(),
+                 scene.materials().size(), scene.lights().size(), scene.cameras().size(),
+                 scene.default_light() ? " (the default light: the scene has none)" : "");
     for (const std::string& w : scene.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
@@ -49,6 +50,7 @@ void print_effects(const Effects& fx) {
     line("refraction", fx.refraction);
     line("glossy", fx.glossy);
     line("emission", fx.emission);
+    line("environment", fx.environment);
 }
 
 } // namespace pm::cli

@@ -7,6 +7,8 @@ add_executable(library_tests
   test_determinism.cpp
   test_effects.cpp
   test_energy.cpp
+  test_environment_light.cpp
+  test_environment_sampling.cpp
   test_kd_tree.cpp
   test_record_cache.cpp
   test_render_region.cpp
@@ -18,6 +20,12 @@ add_executable(library_tests
   test_errors.cpp
 )
 target_link_libraries(library_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(library_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# The corpora beside the checkout (../shared), else /work/shared (as tests/validation).
+set(_pm_shared "${PROJECT_SOURCE_DIR}/../shared")
+if(NOT EXISTS "${_pm_shared}/external")
+  set(_pm_shared "/work/shared")
+endif()
+target_compile_definitions(library_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+  PHOTONMAP_SHARED_DIR="${_pm_shared}")
 include(GoogleTest)
 gtest_discover_tests(library_tests PROPERTIES LABELS library DISCOVERY_TIMEOUT 60)

@@ -207,9 +207,11 @@ public:
     }
 
     std::shared_ptr<const Scene> load() const {
+        return load(LoadOptions{.allow_external_files = false, .source_name = "test scene"});
+    }
+    std::shared_ptr<const Scene> load(const LoadOptions& options) const {
         const std::string text = json();
-        return Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()},
-                                       LoadOptions{.allow_external_files = false, .source_name = "test scene"});
+        return Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()}, options);
     }
 
 private:

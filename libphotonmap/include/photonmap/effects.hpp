@@ -16,6 +16,7 @@ struct Effects {
     bool spot_lights = false;
     bool directional_lights = false;
     bool area_lights = false;
+    bool environment_light = false;      // environment.hpp (constant, image or the default light)
     EffectDecision light_reaches_scene;  // any light can hit any geometry
     EffectDecision caustics;             // specular/transmissive surface lit directly by a light
     EffectDecision refraction;           // any transmissive surface
@@ -23,6 +24,7 @@ struct Effects {
     EffectDecision diffuse;              // any diffuse surface lit (global map + final gather)
     EffectDecision specular;             // any mirror/glossy/dielectric surface (I2)
     EffectDecision emission;             // emissive geometry (area-light sampling)
+    EffectDecision environment;          // an environment light: sampled, and seen where rays escape
 };
 
 } // namespace pm

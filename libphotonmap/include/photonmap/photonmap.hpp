@@ -3,6 +3,7 @@
 #include <photonmap/camera.hpp>
 #include <photonmap/camera_path.hpp>
 #include <photonmap/effects.hpp>
+#include <photonmap/environment.hpp>
 #include <photonmap/error.hpp>
 #include <photonmap/frame.hpp>
 #include <photonmap/image_io.hpp>

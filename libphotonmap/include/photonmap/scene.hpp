@@ -3,6 +3,7 @@
 // cameras, the BVH over them and the analysis of which effects it calls for.
 #include <photonmap/camera.hpp>
 #include <photonmap/effects.hpp>
+#include <photonmap/environment.hpp>
 #include <photonmap/light.hpp>
 #include <photonmap/material.hpp>
 
@@ -10,6 +11,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -31,6 +33,13 @@ struct LoadOptions {
     bool allow_external_files = true;
     // Name used in error messages for in-memory input.
     std::string source_name = "<memory>";
+    // An environment light around the scene (environment.hpp). It overrides
+    // one named inside the glTF (scene extras "photonmap_environment").
+    std::optional<Environment> environment;
+    // A scene with no light at all (no punctual light, no emissive surface,
+    // no environment) gets the default light, a uniform white environment
+    // (kDefaultEnvironmentRadiance), with a warning. False: it stays black.
+    bool default_light = true;
 };
 
 class Scene {
@@ -60,6 +69,8 @@ public:
     std::size_t triangle_count() const;
     // Bytes held: geometry plus the BVH.
     std::size_t bytes() const;
+    // True when the scene had no light and got the default light (LoadOptions).
+    bool default_light() const;
     // Non-fatal findings of the loader (clamped materials, ignored textures, ...).
     const std::vector<std::string>& warnings() const;
 

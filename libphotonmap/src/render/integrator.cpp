@@ -1,5 +1,8 @@
 #include "integrator.hpp"
 
+#include "environment_direct.hpp"
+#include "../scene/environment_light.hpp"
+
 #include "../geometry/ray_offset.hpp"
 #include "../photons/radiance_estimate.hpp"
 #include "../scene/light_sampling.hpp"
@@ -54,6 +57,10 @@ glm::vec3 Integrator::direct_irradiance(const Surface& s, int area_samples, Rng&
     for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
+        if (m_scene.lights[li].type == LightType::environment) { // h9b: environment_direct.hpp (MIS)
+            e += environment_irradiance(m_scene, li, s, area_samples, rng);
+            continue;
+        }
         glm::vec3 sum(0.0f);
         for (int i = 0; i < n; ++i) {
             // Stratified over the light where the count is a square.
@@ -173,7 +180,7 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const Ray& in, int dep
 
 glm::vec3 Integrator::radiance(const Ray& ray, int depth, Rng& rng) const {
     const Hit hit = m_scene.bvh->intersect(ray);
-    if (!hit.valid()) return glm::vec3(0.0f);
+    if (!hit.valid()) return m_plan.emitted ? environment_radiance(m_scene, ray.dir) : glm::vec3(0.0f); // h9b
     const Surface s = make_surface(m_scene, ray, hit);
     glm::vec3 l = emitted(s);
     if (s.material->is_diffuse()) l += diffuse_radiance(s, -ray.dir, depth, rng);
@@ -187,7 +194,10 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
     {
         ScopedClock t(clock, ComponentClock::camera);
         const Hit hit = m_scene.bvh->intersect(ray);
-        if (!hit.valid()) return out;
+        if (!hit.valid()) {
+            if (m_plan.emitted) out.emitted = environment_radiance(m_scene, ray.dir); // h9b: the environment seen
+            return out;
+        }
         hit_surface = make_surface(m_scene, ray, hit);
     }
     const Surface& s = *hit_surface;

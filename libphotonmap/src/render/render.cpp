@@ -34,7 +34,7 @@ detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps, const R
     p.indirect = md.has_global();
     p.photons = md.has_global() && options.photons_view;
     p.record_caches = options.record_caches;
-    p.emitted = fx.emission.enabled;
+    p.emitted = fx.emission.enabled || fx.environment.enabled; // an environment is seen where rays escape
     return p;
 }
 

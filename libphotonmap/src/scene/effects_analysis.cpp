@@ -84,6 +84,7 @@ Effects analyse_effects(const SceneData& scene) {
         fx.spot_lights |= l.type == LightType::spot;
         fx.directional_lights |= l.type == LightType::directional;
         fx.area_lights |= l.type == LightType::area;
+        fx.environment_light |= l.type == LightType::environment;
     }
     bool any_diffuse = false, any_specular = false, any_glossy = false, any_transmissive = false;
     for (const TriangleMesh& mesh : scene.meshes) {
@@ -96,6 +97,9 @@ Effects analyse_effects(const SceneData& scene) {
 
     fx.emission = fx.area_lights ? yes("emissive geometry present: area lights are sampled")
                                  : no("no emissive geometry");
+    fx.environment = !fx.environment_light ? no("no environment light")
+                     : scene.default_light ? yes("the default light: a uniform white environment (the scene has no light)")
+                     : yes("environment light " + scene.environment->name() + ": importance sampled, seen by escaping rays");
     fx.refraction = any_transmissive ? yes("transmissive surface present") : no("no transmissive surface");
     fx.glossy = any_glossy ? yes("rough specular surface present") : no("no glossy surface");
     fx.specular = any_specular ? yes("specular, glossy or transmissive surface present")

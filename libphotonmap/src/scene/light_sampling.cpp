@@ -80,6 +80,19 @@ EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng) 
         for (int c = 0; c < 3; ++c) scale[c] = integral[c] > 0.0f ? ap.radiance_over_pdf[c] / integral[c] : 0.0f;
         return {offset_ray_origin(ap.p, ap.n), glm::normalize(dir), scale};
     }
+    case LightType::environment: { // environment_map.hpp
+        const EnvironmentSample es = scene.environment->sample({rng.uniform(), rng.uniform()});
+        const float radius = directional_disk_radius(scene.bounds);
+        const Frame3 frame(es.dir);
+        const glm::vec2 d = square_to_disk({rng.uniform(), rng.uniform()}) * radius;
+        const glm::vec3 origin = scene.bounds.center() + es.dir * (radius * 1.01f) + frame.s * d.x + frame.t * d.y;
+        // Power share L / (pdf * integral of L) per channel: its mean over samples is 1.
+        const glm::vec3& total = scene.environment->integral();
+        glm::vec3 weight(0.0f);
+        for (int c = 0; c < 3; ++c)
+            if (es.pdf > 0.0f && total[c] > 0.0f) weight[c] = es.radiance[c] / (es.pdf * total[c]);
+        return {origin, -es.dir, weight};
+    }
     }
     return {l.position, {0, 0, 1}};
 }
@@ -118,6 +131,15 @@ DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm:
         // Triangle t with pmf p_t, uniform in it: pdf_area = p_t / A_t, so
         // E = L(x) cos_l A_t / (p_t d^2) (times cos at p by the caller).
         s.irradiance = ap.radiance_over_pdf * (cos_l / d2);
+        return s;
+    }
+    case LightType::environment: { // environment_map.hpp: u.xy picks the direction
+        const EnvironmentSample es = scene.environment->sample({u.x, u.y});
+        if (!(es.pdf > 0.0f)) return s;
+        s.wi = es.dir;
+        s.distance = std::numeric_limits<float>::infinity();
+        s.irradiance = es.radiance / es.pdf;
+        s.pdf = es.pdf;
         return s;
     }
     }

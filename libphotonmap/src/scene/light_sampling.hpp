@@ -13,7 +13,8 @@ namespace pm::detail {
 struct EmittedRay {
     glm::vec3 origin;
     glm::vec3 dir;
-    glm::vec3 power_scale{1.0f}; // area lights: the triangle's colour/power relative to the light's (textured emitters)
+    glm::vec3 power_scale{1.0f}; // area lights: the triangle's colour/power relative to the light's (textured
+                                 // emitters); environment: by direction
 };
 
 // Point: METHOD.md's rejection sampler over the sphere. Spot: uniform in the
@@ -21,6 +22,8 @@ struct EmittedRay {
 // power). Directional: uniform over a disk covering the scene's bounding
 // sphere. Area: a triangle by power (AreaLightSampler), a uniform point in
 // it, cosine direction about the front.
+// Environment: a direction by the image's importance, then a point on the
+// disk facing it that covers the bounding sphere, as for directional lights.
 EmittedRay sample_emission(const SceneData& scene, std::size_t light, Rng& rng);
 
 // One shadow-ray sample towards a light from point p.
@@ -28,6 +31,7 @@ struct DirectSample {
     glm::vec3 wi{0.0f};        // unit, from p towards the light
     float distance = 0.0f;     // to the light sample (infinity for directional)
     glm::vec3 irradiance{0.0f}; // E at p from this sample if unoccluded, before the cos at p
+    float pdf = 0.0f;          // environment: solid-angle density of wi (for MIS); 0 otherwise
 };
 
 // u.xy picks the point on an area light (stratify it), u.z the triangle.

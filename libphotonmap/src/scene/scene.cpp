@@ -1,6 +1,7 @@
 #include "scene_data.hpp"
 
 #include "effects_analysis.hpp"
+#include "environment_light.hpp"
 #include "../gltf/gltf_loader.hpp"
 #include "light_sampling.hpp"
 #include "../sampling/warps.hpp"
@@ -26,6 +27,7 @@ std::string to_string(LightType t) {
     case LightType::spot: return "spot";
     case LightType::directional: return "directional";
     case LightType::area: return "area";
+    case LightType::environment: return "environment";
     }
     return "unknown";
 }
@@ -157,6 +159,7 @@ void finalize_scene(SceneData& d) {
     d.bounds = {lo, hi};
 
     add_area_lights(d);
+    add_environment_light(d); // environment.hpp: after area lights, so that the default light sees them
     const float disk = directional_disk_radius(d.bounds); // where directional photons leave from
     for (std::size_t i = 0; i < d.lights.size(); ++i) {
         Light& l = d.lights[i];
@@ -172,6 +175,7 @@ void finalize_scene(SceneData& d) {
             l.power = l.intensity * kPi * l.area * sides;
             break;
         }
+        case LightType::environment: l.power = d.environment->integral() * kPi * disk * disk; break;
         }
     }
     if (d.lights.empty()) d.warnings.push_back("the scene has no lights: every image will be black");
@@ -185,6 +189,7 @@ void finalize_scene(SceneData& d) {
                    m.indices.size() * sizeof(std::uint32_t) + (m.uv0.size() + m.uv1.size()) * sizeof(glm::vec2) +
                    (m.colors.size() + m.tangents.size()) * sizeof(glm::vec4);
     for (const Texture& t : d.textures) d.bytes += t.bytes();
+    if (d.environment) d.bytes += d.environment->bytes();
     d.effects = analyse_effects(d);
 }
 
@@ -204,6 +209,7 @@ std::shared_ptr<const Scene> Scene::load_from_memory(std::span<const unsigned ch
     try {
         auto data = detail::load_gltf(bytes, options, base_dir);
         try {
+            detail::attach_environment(*data, options);
             detail::finalize_scene(*data);
         } catch (const SceneError&) {
             throw;
@@ -234,6 +240,7 @@ const Effects& Scene::effects() const { return m_data->effects; }
 const Bounds& Scene::bounds() const { return m_data->bounds; }
 std::size_t Scene::triangle_count() const { return m_data->triangles; }
 std::size_t Scene::bytes() const { return m_data->bytes; }
+bool Scene::default_light() const { return m_data->default_light; }
 const std::vector<std::string>& Scene::warnings() const { return m_data->warnings; }
 
 } // namespace pm

@@ -3,12 +3,14 @@
 // materials, lights (with their samplers), cameras, bounds and the BVH.
 #include "../geometry/embree_scene.hpp"
 #include "../sampling/distribution.hpp"
+#include "environment_map.hpp"
 #include "../shading/texture.hpp"
 #include <photonmap/scene.hpp>
 
 #include <glm/vec3.hpp>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,12 @@ struct SceneData {
     std::vector<Light> lights;
     std::vector<AreaLightSampler> area_samplers; // parallel to lights (empty for non-area)
     std::vector<Camera> cameras;
+    // Environment light (at most one, also listed in lights): from the load
+    // options, else from the glTF (gltf_environment), else the default light.
+    std::optional<Environment> gltf_environment;        // named by the glTF's scene extras
+    std::shared_ptr<const EnvironmentMap> environment;
+    bool allow_default_light = true;                     // LoadOptions::default_light
+    bool default_light = false;                          // the default light was added
     std::vector<std::string> warnings;
     Bounds bounds;
     Effects effects;

@@ -1,0 +1,45 @@
+#include "environment_direct.hpp"
+
+#include "../geometry/ray_offset.hpp"
+#include "../sampling/warps.hpp"
+#include "../scene/light_sampling.hpp"
+
+#include <glm/geometric.hpp>
+#include <cmath>
+
+namespace pm::detail {
+
+glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, const Surface& s, int rounds, Rng& rng) {
+    const EnvironmentMap& env = *scene.environment;
+    const glm::vec3 ng = s.ng_facing(), ns = s.ns_facing();
+    const glm::vec3 origin = offset_ray_origin(s.p, ng);
+    const Frame3 frame(ns);
+    rounds = std::max(1, rounds);
+    glm::vec3 e(0.0f);
+    // A constant environment is sampled best by the cosine alone (no variance
+    // but visibility's): its own strategy then gets weight zero.
+    const bool use_light = !env.is_constant();
+    for (int i = 0; i < rounds; ++i) {
+        // The environment's own sample.
+        const glm::vec2 ul = stratify(i, rounds, {rng.uniform(), rng.uniform()});
+        const DirectSample ds = use_light ? sample_direct(scene, light, s.p, {ul.x, ul.y, 0.0f}) : DirectSample{};
+        const float cos_s = glm::dot(ds.wi, ns);
+        if (use_light && ds.pdf > 0.0f && cos_s > 0.0f && glm::dot(ds.wi, ng) > 0.0f &&
+            ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f && light_visible(scene, s.p, origin, ds))
+            e += ds.irradiance * cos_s * power_heuristic(ds.pdf, cos_s / kPi);
+
+        // The cosine lobe's sample; directions below the geometric surface carry nothing.
+        const glm::vec2 uc = stratify(i, rounds, {rng.uniform(), rng.uniform()});
+        const glm::vec3 local = square_to_cosine_hemisphere(uc);
+        const glm::vec3 wi = glm::normalize(frame.to_world(local));
+        const float pdf_c = local.z / kPi;
+        if (!(pdf_c > 0.0f) || glm::dot(wi, ng) <= 0.0f) continue;
+        const glm::vec3 l = env.radiance(wi);
+        if (!(l.x + l.y + l.z > 0.0f) || scene.bvh->occluded(origin, wi, INFINITY)) continue;
+        // L cos / pdf_c = pi L.
+        e += l * kPi * (use_light ? power_heuristic(pdf_c, env.pdf(wi)) : 1.0f);
+    }
+    return e / float(rounds);
+}
+
+} // namespace pm::detail
