@@ -204,8 +204,10 @@ std::shared_ptr<const pm::Scene> load_without_empty_buffer(const pm::test::GltfB
     nlohmann::json doc = nlohmann::json::parse(b.json());
     if (doc["buffers"][0]["byteLength"] == 0) doc.erase("buffers");
     const std::string text = doc.dump();
-    return pm::Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()},
-                                       pm::LoadOptions{.allow_external_files = false, .source_name = "test scene"});
+    // The default light off: a scene with no light is to stay black here.
+    pm::LoadOptions o{.allow_external_files = false, .source_name = "test scene"};
+    o.default_light = false;
+    return pm::Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()}, o);
 }
 
 TEST(Degenerate, SceneWithNoGeometryOrNoLightsRendersBlack) {
