@@ -13,6 +13,7 @@ mkdir -p "$OUT"
 cmake --build "$B" -j2 --target accuracy_vs_time photonmap_cli
 echo "load before: $(uptime)"
 "$PY" bench/side_by_side.py --build "$B" --out "$OUT" "$@"
+/usr/bin/python3 bench/plot_side_by_side.py "$OUT"
 # spot-glossy has no independent reference (Mitsuba's spot falloff is not
 # glTF's): its curve is against a long photonmap render of itself.
 "$B/libphotonmap/photonmap" render scenes/spot-glossy/spot-glossy.gltf --width 256 --height 256 --spp 100 \
@@ -23,5 +24,4 @@ echo "load before: $(uptime)"
   --out "$OUT/spot-glossy.csv"
 rm -f "$OUT/spot-glossy-self-reference.exr"
 echo "load after: $(uptime)"
-/usr/bin/python3 bench/plot_side_by_side.py "$OUT"
 /usr/bin/python3 bench/plot.py "$OUT" > /dev/null
