@@ -23,6 +23,7 @@ add_library(photonmap SHARED
   src/gltf/glb_container.cpp
   src/gltf/gltf_accessor.cpp
   src/gltf/gltf_accessor_data.cpp
+  src/gltf/gltf_environment.cpp
   src/gltf/gltf_image_check.cpp
   src/gltf/gltf_loader.cpp
   src/gltf/gltf_parser_input.cpp

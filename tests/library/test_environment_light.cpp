@@ -241,3 +241,37 @@ TEST(DefaultLight, LightlessDuckIsVisible) {
         else EXPECT_EQ(sum, 0.0) << "default light off";
     }
 }
+
+// An image environment carried by the glTF itself: scenes[0].extras names a
+// bufferView holding the .hdr bytes (README "Environment light").
+TEST(EnvironmentLight, ImageNamedByTheGltfSceneExtras) {
+    pm::test::GltfBuilder b;
+    b.quad({-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, b.diffuse(glm::vec3(0.5f)));
+    nlohmann::json doc = nlohmann::json::parse(b.json());
+    const std::vector<unsigned char> hdr = pm::test::encode_rgbe(patch());
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string b64;
+    for (std::size_t i = 0; i < hdr.size(); i += 3) {
+        const unsigned v = (hdr[i] << 16) | ((i + 1 < hdr.size() ? hdr[i + 1] : 0) << 8) |
+                           (i + 2 < hdr.size() ? hdr[i + 2] : 0);
+        b64 += {t[v >> 18], t[(v >> 12) & 63], i + 1 < hdr.size() ? t[(v >> 6) & 63] : '=',
+                i + 2 < hdr.size() ? t[v & 63] : '='};
+    }
+    doc["buffers"].push_back({{"byteLength", hdr.size()}, {"uri", "data:application/octet-stream;base64," + b64}});
+    doc["bufferViews"].push_back({{"buffer", 1}, {"byteLength", hdr.size()}});
+    doc["scenes"][0]["extras"] = {{"photonmap_environment",
+                                   {{"bufferView", doc["bufferViews"].size() - 1}, {"radiance", {2.0, 1.0, 0.5}}}}};
+    const std::string text = doc.dump();
+    auto load = [&](const pm::LoadOptions& o) {
+        return pm::Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()}, o);
+    };
+    const auto scene = load(options_with(std::nullopt));
+    ASSERT_EQ(scene->lights().size(), 1u);
+    EXPECT_FALSE(scene->default_light());
+    const auto plain = b.load(options_with(pm::Environment{glm::vec3(1.0f), {}, hdr}));
+    EXPECT_NEAR(scene->lights()[0].power.x, 2.0f * plain->lights()[0].power.x, 1e-3f * plain->lights()[0].power.x);
+    EXPECT_NEAR(scene->lights()[0].power.z, 0.5f * plain->lights()[0].power.z, 1e-3f * plain->lights()[0].power.z);
+    // The load options override the glTF's own environment.
+    const auto over = load(options_with(pm::Environment::constant(glm::vec3(3.0f))));
+    EXPECT_EQ(over->lights()[0].intensity, glm::vec3(3.0f));
+}

@@ -1,6 +1,7 @@
 #include "gltf_loader.hpp"
 
 #include "gltf_accessor.hpp"
+#include "gltf_environment.hpp"
 #include "gltf_tangents.hpp"
 #include "gltf_textures.hpp"
 #include "gltf_validation.hpp"
@@ -138,6 +139,7 @@ public:
                 throw SceneError("scene " + std::to_string(s) + " out of range (" +
                                  std::to_string(m_model.scenes.size()) + " scenes)");
             roots = m_model.scenes[std::size_t(s)].nodes;
+            m_out.gltf_environment = read_gltf_environment(m_model, s); // h9b: gltf_environment.hpp
         } else {
             // No scene: render every node that is nobody's child.
             std::vector<bool> is_child(m_model.nodes.size(), false);
