@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 
 namespace {
 
@@ -374,4 +375,42 @@ TEST(Textures, TexturedEmitterLightsAsItsTextureAndSamplesTheBrightTexel) {
         const float spread = std::sqrt(std::max(0.0f, sum2 / 64.0f - mean * mean)) / mean;
         EXPECT_LT(spread, 0.35f) << "pixel-to-pixel spread under (" << x << ", " << y << ")";
     }
+}
+
+TEST(Textures, MipMapsByRayConesReduceAliasingOfADistantChecker) {
+    // A 64 x 64 black/white checker (texel = one square) repeated 16 times on
+    // a ground plane running to the horizon, 1 sample per pixel, against the
+    // same plane supersampled (256 spp, no mip-maps: the box-filtered truth).
+    auto scene_with = [](int min_filter) {
+        GltfBuilder b;
+        std::vector<std::uint16_t> t;
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const std::uint16_t v = (x + y) % 2 ? 255 : 0;
+                t.insert(t.end(), {v, v, v, 255});
+            }
+        const int tex = b.png_texture(64, 64, t, 8, {{"magFilter", 9729}, {"minFilter", min_filter}});
+        const float s = 40.0f;
+        const std::vector<glm::vec3> p = {{-s, 0, s}, {s, 0, s}, {s, 0, -s}, {-s, 0, -s}};
+        Json m = lambert_with({{"index", tex}});
+        b.mesh_with(p, {0, 1, 2, 0, 2, 3}, b.raw_material(m),
+                    {{"TEXCOORD_0", b.float_accessor({0, 16, 16, 16, 16, 0, 0, 0}, 2)}});
+        b.camera({0, 1, 4}, pm::test::look_rotation(glm::normalize(glm::vec3(0, -0.35f, -1))), 0.8f);
+        b.directional_light(pm::test::look_rotation({0, -1, 0}), kPi);
+        return b.load();
+    };
+    const auto mip = scene_with(9987), plain = scene_with(9729); // LINEAR_MIPMAP_LINEAR, LINEAR
+    auto combined = [](const pm::Scene& s, int spp) {
+        pm::Frame f = render(s, spp);
+        return f.layer(pm::Layer::combined);
+    };
+    const pm::Image truth = combined(*plain, 256);
+    auto rmse = [&](const pm::Image& img) {
+        double e = 0.0;
+        for (std::size_t i = 0; i < img.rgb.size(); ++i) e += double(img.rgb[i] - truth.rgb[i]) * (img.rgb[i] - truth.rgb[i]);
+        return std::sqrt(e / double(img.rgb.size()));
+    };
+    const double e_mip = rmse(combined(*mip, 1)), e_plain = rmse(combined(*plain, 1));
+    std::cout << "[          ] 1 spp RMSE against 256 spp: mip-mapped " << e_mip << ", no mip-maps " << e_plain << "\n";
+    EXPECT_LT(e_mip, 0.6 * e_plain);
 }
