@@ -159,8 +159,9 @@ TEST(Textures, TextureTransformOffsetScaleRotation) {
         {{{"offset", {0.5, 0.25}}}, [&](int x, int y) { return std::pair{wrap(x + 2), wrap(y + 1)}; }},
         // uv' = 2 uv: a block's centre shows texel 2x + 1 (repeat).
         {{{"scale", {2.0, 2.0}}}, [&](int x, int y) { return std::pair{wrap(2 * x + 1), wrap(2 * y + 1)}; }},
-        // Spec: rotation columns (cos, sin), (-sin, cos): by pi/2, uv' = (-v, u).
-        {{{"rotation", kPi / 2}}, [&](int x, int y) { return std::pair{wrap(-y - 1), wrap(x)}; }},
+        // By pi/2: uv' = (v, -u) (u' = c u + s v, v' = -s u + c v; the direction
+        // the Khronos TextureTransformTest model marks green).
+        {{{"rotation", kPi / 2}}, [&](int x, int y) { return std::pair{wrap(y), wrap(-x - 1)}; }},
     };
     for (std::size_t k = 0; k < cases.size(); ++k) {
         GltfBuilder b;

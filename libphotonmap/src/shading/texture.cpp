@@ -11,10 +11,13 @@ float srgb_to_linear(float c) {
 
 glm::mat3x2 texture_transform(glm::vec2 offset, float rotation, glm::vec2 scale) {
     const float c = std::cos(rotation), s = std::sin(rotation);
-    // translation * rotation * scale with rotation = mat3(c, s, 0, -s, c, 0, 0, 0, 1) (columns).
+    // translation * rotation * scale, rotation with columns (c, -s), (s, c):
+    // u' = c u + s v, v' = -s u + c v. This is the direction the Khronos
+    // TextureTransformTest model marks as correct (its arrow reaches the green
+    // marker; the opposite sign reaches the red one) and three.js applies.
     glm::mat3x2 m;
-    m[0] = glm::vec2(c, s) * scale.x;
-    m[1] = glm::vec2(-s, c) * scale.y;
+    m[0] = glm::vec2(c, -s) * scale.x;
+    m[1] = glm::vec2(s, c) * scale.y;
     m[2] = offset;
     return m;
 }

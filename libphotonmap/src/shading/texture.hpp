@@ -66,8 +66,8 @@ struct TextureRef {
     glm::vec2 apply(glm::vec2 uv) const { return transform * glm::vec3(uv, 1.0f); }
 };
 
-// KHR_texture_transform: translation * rotation * scale (the extension's
-// GLSL reference, column-major).
+// KHR_texture_transform: translation * rotation * scale, rotation direction
+// as the Khronos TextureTransformTest model checks it (texture.cpp).
 glm::mat3x2 texture_transform(glm::vec2 offset, float rotation, glm::vec2 scale);
 
 enum class AlphaMode : std::uint8_t { opaque, mask, blend };
