@@ -13,6 +13,7 @@ set(PHOTONMAP_SHARED_DIR "${_shared_default}" CACHE PATH
 
 add_executable(validation_tests
   test_gltf_bad_inputs.cpp
+  test_sample_gallery.cpp
   test_validator_corpus.cpp
 )
 target_link_libraries(validation_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)
