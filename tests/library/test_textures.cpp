@@ -85,6 +85,7 @@ pm::Frame render(const pm::Scene& scene, int spp = 4) {
     rs.width = kRes;
     rs.height = kRes;
     rs.spp = spp;
+    rs.max_spp = spp; // uniform spp (no adaptive pass): the sample counts below are exact
     rs.gather_rays = 1;
     return pm::render(scene, *maps, scene.camera(0), rs);
 }
