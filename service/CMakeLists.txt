@@ -24,6 +24,7 @@ add_library(photonmapd_core STATIC
   src/render_queue.cpp
   src/router.cpp
   src/scene_builder.cpp
+  src/scene_lighting.cpp
   src/scene_loader.cpp
   src/scene_resource.cpp
   src/scene_store.cpp

@@ -38,10 +38,12 @@ std::string sha256_hex(std::string_view text) {
     return sha256_hex(std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
-std::string scene_id(std::span<const unsigned char> bytes, const pm::PhotonSettings& settings) {
+std::string scene_id(std::span<const unsigned char> bytes, const pm::PhotonSettings& settings,
+                     const std::string& lighting) {
     // to_json writes the keys in a fixed order with every field present, so
     // "global_photons=200000" and no parameter give the same id.
-    const std::string key = "photonmap-scene-v1\n" + sha256_hex(bytes) + "\n" + pm::to_json(settings);
+    const std::string key = "photonmap-scene-v1\n" + sha256_hex(bytes) + "\n" + pm::to_json(settings) +
+                            (lighting.empty() ? "" : "\nlighting\n" + lighting);
     return sha256_hex(key).substr(0, 16);
 }
 

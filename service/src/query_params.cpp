@@ -1,5 +1,7 @@
 #include "query_params.hpp"
 
+#include "scene_lighting.hpp"
+
 #include <algorithm>
 
 #include <photonmap/error.hpp>
@@ -141,7 +143,7 @@ pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& li
     pm::RenderSettings unused;
     apply_preset(query, s, unused);
     for (const auto& [key, value] : query) {
-        if (key == "quality" || key == "name") continue;
+        if (key == "quality" || key == "name" || is_lighting_parameter(key)) continue; // scene_lighting.hpp
         bool known = false;
         try {
             known = pm::set_field(s, key, value);
@@ -151,7 +153,8 @@ pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& li
         if (!known) {
             std::string names;
             for (const std::string& n : pm::photon_setting_names()) names += (names.empty() ? "" : ", ") + n;
-            throw QueryError(key, "unknown parameter '" + key + "' (name, quality, " + names + ")");
+            throw QueryError(key, "unknown parameter '" + key + "' (name, quality, environment, default_light, " +
+                                      names + ")");
         }
     }
     validate_settings(s);

@@ -44,8 +44,10 @@ struct PhaseWeights {
 
 } // namespace
 
-std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name) {
+std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name,
+                                             const SceneLighting& lighting) {
     pm::LoadOptions options;
+    apply(lighting, options);
     options.allow_external_files = false;
     options.source_name = source_name;
     return pm::Scene::load_from_memory(bytes, options);
@@ -66,7 +68,7 @@ BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::Thread
             const auto t0 = Clock::now();
             const std::vector<unsigned char> bytes = store.read_bytes(id);
             if (ctx.cancel_token().is_cancelled()) throw pm::Cancelled();
-            scene = load_upload(bytes, id);
+            scene = load_upload(bytes, id, stored->lighting);
             rec.timings.push_back({"scene load + BVH", seconds_since(t0)});
         }
         const PhaseWeights weights(*scene, stored->photon_settings, loading);

@@ -16,7 +16,9 @@ namespace pmd {
 
 // pm::Scene::load_from_memory with allow_external_files = false: a uri that is
 // not a data: URI is a pm::SceneError. Throws pm::SceneError on bad input.
-std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name);
+// `lighting`: the upload's environment / default_light parameters.
+std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name,
+                                             const SceneLighting& lighting = {});
 
 // The build function for MapCache: reads the scene from `store` (unless
 // preloaded), builds its maps with the stored photon settings and counts

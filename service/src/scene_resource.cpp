@@ -30,9 +30,11 @@ nlohmann::json summarize(const pm::Scene& scene) {
           {"refraction", decision(fx.refraction)},
           {"glossy", decision(fx.glossy)},
           {"emission", decision(fx.emission)},
+          {"environment", decision(fx.environment)},
           {"lights",
            {{"point", fx.point_lights}, {"spot", fx.spot_lights}, {"directional", fx.directional_lights},
-            {"area", fx.area_lights}}}}},
+            {"area", fx.area_lights}, {"environment", fx.environment_light}}}}},
+        {"default_light", scene.default_light()},
         {"cameras", cameras.size()},
         {"camera_poses", cameras},
         {"triangles", scene.triangle_count()},
@@ -58,6 +60,8 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
         {"triangles", sum.value("triangles", 0)},
         {"bounds", sum.value("bounds", nlohmann::json::object())},
         {"lights", sum.value("lights", nlohmann::json::array())},
+        {"default_light", sum.value("default_light", false)},   // the scene had no light and got the default
+        {"lighting", to_json(stored.lighting)},                 // the upload's environment / default_light
         {"cached", entry && entry->cached},
         {"upload_bytes", stored.upload_bytes},
         {"created", stored.created},

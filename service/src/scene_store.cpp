@@ -62,6 +62,7 @@ std::string unique_suffix() {
 nlohmann::json to_json(const StoredScene& s) {
     return {{"id", s.id},
             {"photon_settings", nlohmann::json::parse(pm::to_json(s.photon_settings))},
+            {"lighting", to_json(s.lighting)},
             {"summary", s.summary},
             {"upload_bytes", s.upload_bytes},
             {"created", s.created},
@@ -73,6 +74,7 @@ StoredScene from_json(const nlohmann::json& j) {
     StoredScene s;
     s.id = j.at("id").get<std::string>();
     s.photon_settings = pm::photon_settings_from_json(j.at("photon_settings").dump());
+    s.lighting = lighting_from_json(j.value("lighting", nlohmann::json::object()));
     s.summary = j.at("summary");
     s.upload_bytes = j.at("upload_bytes").get<std::size_t>();
     s.created = j.value("created", "");
@@ -171,7 +173,7 @@ std::optional<StoredScene> SceneStore::load_dir(const std::string& id) const {
     const std::optional<std::string> bytes = read_text(dir / "scene.bin");
     if (!bytes) s.corrupt = "scene.bin is missing";
     else if (scene_id(std::span(reinterpret_cast<const unsigned char*>(bytes->data()), bytes->size()),
-                      s.photon_settings) != id)
+                      s.photon_settings, lighting_key(s.lighting)) != id)
         s.corrupt = "scene.bin does not match its content hash";
     return s;
 }
@@ -301,7 +303,7 @@ std::vector<unsigned char> SceneStore::read_bytes(const std::string& id) {
     std::string why;
     if (!text) why = "scene.bin is missing";
     else if (scene_id(std::span(reinterpret_cast<const unsigned char*>(text->data()), text->size()),
-                      s->photon_settings) != id)
+                      s->photon_settings, lighting_key(s->lighting)) != id)
         why = "scene.bin does not match its content hash";
     if (!why.empty()) {
         std::lock_guard lock(m_mutex);

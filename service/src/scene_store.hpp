@@ -19,6 +19,8 @@
 //  - a data directory that cannot be written (read-only, full) raises
 //    StoreUnavailable, whose message names no server path, and shows in
 //    write_problem() until a write succeeds again.
+#include "scene_lighting.hpp"
+
 #include <nlohmann/json.hpp>
 #include <photonmap/settings.hpp>
 
@@ -37,6 +39,7 @@ namespace pmd {
 struct StoredScene {
     std::string id;
     pm::PhotonSettings photon_settings;
+    SceneLighting lighting;        // environment / default_light parameters of the upload
     nlohmann::json summary;        // effects, cameras, triangles, lights, warnings (scene_summary.hpp)
     std::size_t upload_bytes = 0;
     std::string created;           // ISO 8601 UTC

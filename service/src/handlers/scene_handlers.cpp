@@ -51,6 +51,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
                            std::to_string(limits.max_body_bytes) + " (--max-body-bytes)");
     const pm::PhotonSettings settings = parse_photon_query(req.query, limits);
     const std::string name = parse_scene_name(req.query); // kept from the first upload of these bytes
+    const SceneLighting lighting = parse_lighting_query(req.query); // environment=, default_light=
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size());
 
     // Refuse what would cost too much to parse or to load (JSON shape,
@@ -65,7 +66,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
                        "the scene has " + std::to_string(facts.triangles) +
                            " triangles once its meshes are instanced on their nodes; the limit is " +
                            std::to_string(limits.max_triangles) + " (--max-triangles)");
-    const std::string id = scene_id(bytes, settings);
+    const std::string id = scene_id(bytes, settings, lighting_key(lighting));
 
     int status = 200;
     const std::optional<StoredScene> known = ctx.scenes.get(id);
@@ -80,7 +81,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         bool joined = false;
         std::shared_ptr<const pm::Scene> scene;
         try {
-            scene = ctx.loader.load(id, [bytes] { return load_upload(bytes, "upload"); }, &joined);
+            scene = ctx.loader.load(id, [bytes, lighting] { return load_upload(bytes, "upload", lighting); }, &joined);
         } catch (const LoaderBusy& e) {
             throw ApiError(503, "busy", std::string(e.what()) + "; retry later", {{"Retry-After", "2"}});
         } catch (const pm::Cancelled&) {
@@ -89,6 +90,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         StoredScene stored;
         stored.id = id;
         stored.photon_settings = settings;
+        stored.lighting = lighting;
         stored.summary = summarize(*scene);
         stored.upload_bytes = bytes.size();
         stored.created = now_iso8601();
