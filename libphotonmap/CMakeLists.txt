@@ -56,6 +56,8 @@ add_library(photonmap SHARED
   src/scene/effects_analysis.cpp
   src/scene/environment_light.cpp
   src/scene/environment_map.cpp
+  src/shading/ggx_albedo.cpp
+  src/shading/gltf_bsdf.cpp
   src/scene/light_sampling.cpp
   src/scene/material.cpp
   src/scene/scene.cpp

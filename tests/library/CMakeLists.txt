@@ -6,6 +6,8 @@ add_executable(library_tests
   test_cornell_reference.cpp
   test_determinism.cpp
   test_effects.cpp
+  test_gltf_bsdf.cpp
+  test_glossy_mis.cpp
   test_energy.cpp
   test_environment_light.cpp
   test_environment_sampling.cpp

@@ -9,6 +9,7 @@
 // glass surface shows as a pixel that is not Le / (1 - a).
 #include "stress_support.hpp"
 
+#include "shading/fresnel.hpp"
 #include "shading/scatter.hpp"
 
 #include <gtest/gtest.h>
@@ -132,7 +133,7 @@ TEST(Glass, CoefficientsNeverExceedTheTransmissionWeight) {
                     s.material = &m;
                     s.params = pm::detail::params_from_factors(m);
                     const glm::vec3 dir(std::sqrt(1.0f - c * c), 0.0f, front ? -c : c);
-                    const auto k = pm::detail::coefficients_at(s, dir);
+                    const auto k = pm::detail::GltfBsdf(s, dir).albedo();
                     ASSERT_GE(k.s.x, 0.0f);
                     ASSERT_GE(k.t.x, 0.0f);
                     ASSERT_LE(k.s.x + k.t.x, 1.0f + 1e-6f) << "ior " << ior << " cos " << c;

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdint>
 // A rendered frame: one linear RGB float image per component layer.
 #include <photonmap/camera.hpp>
 #include <photonmap/settings.hpp>
@@ -51,6 +52,8 @@ struct Frame {
     PhaseTimings timings;
     std::vector<std::string> warnings;
     double mean_spp = 0.0; // camera samples per pixel taken (adaptive sampling varies it)
+    // Samples dropped as NaN/inf; each pixel is the mean of its finite samples.
+    std::uint64_t non_finite_samples = 0;
 
     bool has(Layer l) const { return layers[std::size_t(l)].has_value(); }
     const Image& layer(Layer l) const; // throws pm::Error when absent

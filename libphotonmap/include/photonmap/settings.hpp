@@ -27,6 +27,9 @@ struct PhotonSettings {
     // uses every 4th): 4x less precompute, a smaller lookup tree, same image.
     int irradiance_stride = 4;
     std::uint64_t seed = 1;
+    // Multiple-scattering energy compensation of rough GGX lobes (Kulla-Conty):
+    // 0 = off, single scattering as the glTF spec defines it; 1 = on.
+    int energy_compensation = 0;
     Toggle caustics = Toggle::automatic;
     Toggle global_map = Toggle::automatic;
 };
@@ -56,8 +59,9 @@ struct RenderSettings {
     double caustic_radius = 0.015;
     // Rays that sample a glossy lobe at the first glossy hit.
     int glossy_samples = 4;
-    // Longest chain of specular/glossy bounces followed from the camera.
-    int max_specular_depth = 12;
+    // Safety cap on specular/glossy bounces followed from the camera; Russian
+    // roulette on the path throughput ends them long before in practice.
+    int max_specular_depth = 64;
     std::uint64_t seed = 1;
 };
 

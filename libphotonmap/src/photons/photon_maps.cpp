@@ -46,9 +46,20 @@ glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3&
     const float r2 = global_radius * global_radius;
     // The nearest point nearly always lies on the same surface: try it alone first.
     irradiance_tree->knn(p, 1, r2, found);
-    if (found.empty()) return glm::vec3(0.0f);
-    if (glm::dot(irradiance[found[0].index].normal, normal) >= 0.7f) return irradiance[found[0].index].irradiance;
+    if (!found.empty() && glm::dot(irradiance[found[0].index].normal, normal) >= 0.7f)
+        return irradiance[found[0].index].irradiance;
     irradiance_tree->knn(p, 8, r2, found);
+    for (const Neighbor& nb : found) {
+        const IrradiancePoint& ip = irradiance[nb.index];
+        if (glm::dot(ip.normal, normal) >= 0.7f) return ip.irradiance;
+    }
+    // No precomputed point on this surface within the radius (a small or thin
+    // object, a sparse corner): estimate from the photons directly ...
+    const EstimateQuery q{p, normal, std::size_t(settings.global_k), global_radius};
+    const glm::vec3 e = estimate_irradiance(*global_tree, global, q);
+    if (e.x + e.y + e.z > 0.0f) return e;
+    // ... and where no photon is near either, take the nearest point facing the same way.
+    irradiance_tree->knn(p, 16, INFINITY, found);
     for (const Neighbor& nb : found) {
         const IrradiancePoint& ip = irradiance[nb.index];
         if (glm::dot(ip.normal, normal) >= 0.7f) return ip.irradiance;
@@ -79,6 +90,8 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
         st.global_reason = st.caustic_reason = fx.light_reaches_scene.reason;
     }
 
+    detail::BsdfOptions bsdf_options;
+    bsdf_options.multiple_scattering = settings.energy_compensation != 0;
     detail::run_in_arena(options.threads, [&] {
         using detail::Clock;
         if (st.global_built && settings.global_photons > 0) {
@@ -86,7 +99,7 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
             auto t0 = Clock::now();
             detail::TraceStats ts;
             data->global = detail::trace_photons(sd, detail::PhotonPass::global, settings.global_photons,
-                                                 settings.max_depth, settings.seed, options.progress,
+                                                 settings.max_depth, bsdf_options, settings.seed, options.progress,
                                                  options.cancel, &ts);
             st.global_emitted = ts.emitted;
             st.global_stored = data->global.size();
@@ -107,8 +120,9 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
                 reporter.check_cancel();
                 for (std::size_t i = range.begin(); i < range.end(); ++i) {
                     const detail::Photon& ph = data->global[i * stride];
-                    const detail::EstimateQuery q{ph.position, ph.normal, std::size_t(settings.global_k),
-                                                  data->global_radius};
+                    detail::EstimateQuery q{ph.position, ph.normal, std::size_t(settings.global_k),
+                                            data->global_radius};
+                    q.exclude = i * stride; // not its own photon
                     data->irradiance[i] = {ph.position, ph.normal,
                                            detail::estimate_irradiance(*data->global_tree, data->global, q)};
                 }
@@ -126,7 +140,7 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
             auto t0 = Clock::now();
             detail::TraceStats ts;
             data->caustic = detail::trace_photons(sd, detail::PhotonPass::caustic, settings.caustic_photons,
-                                                  settings.max_depth, settings.seed, options.progress,
+                                                  settings.max_depth, bsdf_options, settings.seed, options.progress,
                                                   options.cancel, &ts);
             st.caustic_emitted = ts.emitted;
             st.caustic_stored = data->caustic.size();

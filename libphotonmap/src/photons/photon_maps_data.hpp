@@ -43,7 +43,9 @@ struct PhotonMapsData {
     bool has_caustic() const { return caustic_tree.has_value() && caustic_tree->size() > 0; }
 
     // Irradiance at the nearest precomputed point on a surface facing like
-    // `normal`, within the global radius; zero when none.
+    // `normal` within the global radius; where there is none, a direct k-NN
+    // estimate from the global photons, then the nearest such point at any
+    // distance. Zero only where the map has nothing facing that way.
     glm::vec3 lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const;
 };
 

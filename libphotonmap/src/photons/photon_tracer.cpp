@@ -17,46 +17,31 @@ namespace {
 
 constexpr std::uint64_t kBlock = 4096; // fixed, so results never depend on scheduling
 
-void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power, int max_depth, Rng& rng,
-               std::vector<Photon>& out) {
+void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power, int max_depth,
+               const BsdfOptions& options, Rng& rng, std::vector<Photon>& out) {
     int specular_events = 0;
     for (int depth = 0; depth < max_depth; ++depth) {
         const Hit hit = scene.bvh->intersect(ray);
         if (!hit.valid()) return;
         const Surface surf = make_surface(scene, ray, hit);
-        const Material& m = *surf.material;
         power *= medium_transmittance(surf, hit.t);
+        const GltfBsdf bsdf(surf, ray.dir, options);
 
-        // Storage rules: diffuse surfaces only; the caustic map only L S+ D.
-        if (m.is_diffuse()) {
+        // Storage rules: surfaces with a diffuse lobe only; the caustic map only L S+ D.
+        if (bsdf.has_diffuse()) {
             const bool store = pass == PhotonPass::global || specular_events > 0;
             if (store) out.push_back({surf.p, power, ray.dir, surf.ng_facing()});
         }
 
-        const Coefficients c = coefficients_at(surf, ray.dir);
-        const EventChoice choice = choose_event(c, power, rng.uniform());
-        glm::vec3 dir;
-        switch (choice.event) {
-        case Event::absorb: return;
-        case Event::diffuse:
-            if (pass == PhotonPass::caustic) return; // the path is no longer L S+
-            dir = sample_diffuse(surf, {rng.uniform(), rng.uniform()});
-            break;
-        case Event::specular: {
-            const float lobe = sample_specular(surf, ray.dir, {rng.uniform(), rng.uniform()}, dir);
-            if (!(lobe > 0.0f)) return;
-            power *= lobe;
-            ++specular_events;
-            break;
-        }
-        case Event::transmit:
-            if (!sample_transmission(surf, ray.dir, dir)) return;
-            ++specular_events;
-            break;
-        }
-        power *= choice.weight;
+        const EventChoice choice = choose_event(bsdf.albedo(), power, rng.uniform());
+        if (choice.event == Event::absorb) return;
+        if (choice.event == Event::diffuse && pass == PhotonPass::caustic) return; // no longer L S+
+        const BsdfSample smp = sample_event(bsdf, choice.event, {rng.uniform(), rng.uniform()}, rng.uniform());
+        if (!smp.ok) return;
+        if (choice.event != Event::diffuse) ++specular_events;
+        power *= smp.weight / choice.probability;
         if (!(max_component(power) > 0.0f) || !std::isfinite(power.x + power.y + power.z)) return;
-        ray = Ray{spawn_origin(surf.p, surf.ng, dir), dir};
+        ray = Ray{spawn_origin(surf.p, surf.ng, smp.wi), smp.wi};
     }
 }
 
@@ -86,7 +71,7 @@ std::vector<std::uint64_t> allocate_photons(const std::vector<Light>& lights, st
 }
 
 std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::uint64_t emitted, int max_depth,
-                                  std::uint64_t seed, const ProgressCallback& progress, const CancelToken* cancel,
+                                  const BsdfOptions& options, std::uint64_t seed, const ProgressCallback& progress, const CancelToken* cancel,
                                   TraceStats* stats) {
     const std::vector<std::uint64_t> per_light = allocate_photons(scene.lights, emitted);
     std::vector<std::uint64_t> first(per_light.size() + 1, 0);
@@ -115,7 +100,7 @@ std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::
             Rng rng(seed, domain, i);
             const EmittedRay e = sample_emission(scene, light, rng);
             const glm::vec3 power = scene.lights[light].power * e.power_scale / float(per_light[light]);
-            trace_one(scene, pass, Ray{e.origin, e.dir}, power, max_depth, rng, out);
+            trace_one(scene, pass, Ray{e.origin, e.dir}, power, max_depth, options, rng, out);
         }
         reporter.advance(end - begin);
     });

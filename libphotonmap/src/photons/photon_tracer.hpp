@@ -2,6 +2,7 @@
 // The first pass: emit photons from the lights and follow them through the
 // scene with the method's Russian roulette, storing them on diffuse surfaces.
 #include "photon.hpp"
+#include "../shading/gltf_bsdf.hpp"
 #include "../scene/scene_data.hpp"
 #include <photonmap/progress.hpp>
 #include <photonmap/settings.hpp>
@@ -29,7 +30,7 @@ struct TraceStats {
 // Deterministic for a seed whatever the thread count: photon i draws from its
 // own random stream and results are concatenated in photon order.
 std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::uint64_t emitted,
-                                  int max_depth, std::uint64_t seed, const ProgressCallback& progress,
+                                  int max_depth, const BsdfOptions& bsdf, std::uint64_t seed, const ProgressCallback& progress,
                                   const CancelToken* cancel, TraceStats* stats = nullptr);
 
 } // namespace pm::detail

@@ -11,10 +11,20 @@ namespace pm::detail {
 glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q) {
     thread_local std::vector<Neighbor> found;
     const float max_r2 = q.max_radius * q.max_radius;
-    tree.knn(q.position, q.k, max_r2, found, false);
+    const bool excluding = q.exclude != std::size_t(-1);
+    tree.knn(q.position, q.k + (excluding ? 1 : 0), max_r2, found, false);
+    if (excluding)
+        found.erase(std::remove_if(found.begin(), found.end(), [&](const Neighbor& nb) { return nb.index == q.exclude; }),
+                    found.end());
+    if (found.size() > q.k) { // the excluded photon was not among them: drop the farthest
+        const auto far = std::max_element(found.begin(), found.end(),
+                                          [](const Neighbor& a, const Neighbor& b) { return a.distance2 < b.distance2; });
+        found.erase(far);
+    }
     if (found.empty()) return glm::vec3(0.0f);
     float r2 = max_r2;
-    if (found.size() == q.k) {
+    const bool full = found.size() == q.k;
+    if (full) {
         r2 = 0.0f;
         for (const Neighbor& nb : found) r2 = std::max(r2, nb.distance2);
     }
@@ -31,7 +41,8 @@ glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& pho
         sum += w * ph.power;
     }
     // The cone filter's weights integrate to 1/3 of the disc: divide by (1 - 2/3).
-    const float norm = q.filter == EstimateFilter::cone ? 3.0f : 1.0f;
+    float norm = q.filter == EstimateFilter::cone ? 3.0f : 1.0f;
+    if (full && q.filter == EstimateFilter::box && q.k > 1) norm *= float(q.k - 1) / float(q.k);
     return sum * (norm / (kPi * r2));
 }
 

@@ -20,12 +20,18 @@ struct EstimateQuery {
     std::size_t k;
     float max_radius;      // world units
     EstimateFilter filter = EstimateFilter::box;
+    // A photon not to count: the one an estimate is centred on (the
+    // irradiance precompute), which would otherwise bias it by ~1/(k-2).
+    std::size_t exclude = std::size_t(-1);
 };
 
 // Irradiance E (W/m^2) at the query. Photons that arrived from behind the
 // query's surface, or lie on a surface facing another way, are rejected.
 // When fewer than k photons lie within max_radius the disc is the full
 // max_radius one, so sparse regions are not inflated; r never reaches 0.
+// When the k-th photon sets r, the box estimate counts (k-1)/k of the sum:
+// for a Poisson density (k-1)/(pi r_k^2) is unbiased where k/(pi r_k^2) is
+// high by 1/(k-1) (the cone filter already gives that photon weight 0).
 glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q);
 
 } // namespace pm::detail

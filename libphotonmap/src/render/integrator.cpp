@@ -6,7 +6,9 @@
 #include "../geometry/ray_offset.hpp"
 #include "../photons/radiance_estimate.hpp"
 #include "../scene/light_sampling.hpp"
+#include "../shading/fresnel.hpp"
 #include "../shading/scatter.hpp"
+#include "../sampling/warps.hpp"
 
 #include <glm/geometric.hpp>
 #include <chrono>
@@ -16,8 +18,9 @@ namespace pm::detail {
 
 namespace {
 
-constexpr int kMaxFollowBounces = 8;   // specular bounces a gather ray may take to reach a diffuse surface
-constexpr int kBranchDepth = 2;        // camera paths split at smooth dielectrics up to this depth
+constexpr int kBranchDepth = 2;   // camera paths split at smooth dielectrics up to this depth
+constexpr int kMinDepth = 5;      // Russian roulette on camera and gather paths from this bounce on
+constexpr int kGatherCap = 64;    // safety cap on a gather ray's specular continuations
 
 class ScopedClock {
 public:
@@ -37,47 +40,83 @@ private:
 
 Ray spawn(const Surface& s, const glm::vec3& dir) { return Ray{spawn_origin(s.p, s.ng, dir), dir}; }
 
+// Russian roulette past kMinDepth: survive with the throughput's max channel
+// (at most 1). Returns the survival probability, 0 when the path ends.
+float survive(int depth, const glm::vec3& beta, Rng& rng) {
+    if (depth < kMinDepth) return 1.0f;
+    const float q = std::min(1.0f, max_component(beta));
+    if (!(q > 0.0f) || rng.uniform() >= q) return 0.0f;
+    return q;
+}
+
 } // namespace
 
 Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const RenderSettings& settings,
-                       const RenderPlan& plan)
-    : m_scene(scene), m_maps(maps), m_settings(settings), m_plan(plan),
-      m_caustic_radius(float(settings.caustic_radius) * std::max(scene.bounds.diagonal(), 1e-30f)) {}
-
-glm::vec3 Integrator::emitted(const Surface& s) const {
-    const ShadingParams& p = s.params;
-    if (!any_positive(p.emission) || !m_plan.emitted) return glm::vec3(0.0f);
-    return (s.front || p.double_sided) ? p.emission : glm::vec3(0.0f);
+                       const RenderPlan& plan, const IntegratorOptions& options)
+    : m_scene(scene), m_maps(maps), m_settings(settings), m_plan(plan), m_options(options),
+      m_caustic_radius(float(settings.caustic_radius) * std::max(scene.bounds.diagonal(), 1e-30f)),
+      m_light_of_mesh(scene.meshes.size(), -1) {
+    m_bsdf.multiple_scattering = maps.settings.energy_compensation;
+    for (std::size_t i = 0; i < scene.lights.size(); ++i)
+        if (scene.lights[i].type == LightType::area) m_light_of_mesh[scene.lights[i].mesh] = int(i);
 }
 
-glm::vec3 Integrator::direct_irradiance(const Surface& s, int area_samples, Rng& rng) const {
-    glm::vec3 e(0.0f);
-    const glm::vec3 ng = s.ng_facing(), ns = s.ns_facing();
+glm::vec3 Integrator::emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const {
+    const ShadingParams& p = s.params;
+    if (!m_plan.emitted || !any_positive(p.emission)) return glm::vec3(0.0f);
+    if (!(s.front || p.double_sided)) return glm::vec3(0.0f);
+    // Found by sampling a glossy lobe: next-event estimation sampled this emitter too.
+    if (origin.bsdf_pdf > 0.0f && m_plan.direct && m_options.glossy != GlossyStrategy::bsdf) {
+        if (m_options.glossy == GlossyStrategy::light) return glm::vec3(0.0f);
+        const int light = m_light_of_mesh[hit.mesh];
+        if (light >= 0) {
+            const float pdf_l = light_pdf(m_scene, std::size_t(light), origin.from, {ray.dir, hit.t, s.ng, hit.triangle});
+            return p.emission * power_heuristic(origin.bsdf_count, origin.bsdf_pdf, origin.light_count, pdf_l);
+        }
+    }
+    return p.emission;
+}
+
+Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples,
+                                            int glossy_samples, Rng& rng) const {
+    Direct out;
+    if (!m_plan.direct) return out;
+    const bool want_diffuse = bsdf.has_diffuse();
+    const bool want_glossy = bsdf.glossy() && bsdf.has_specular() && m_plan.specular &&
+                             m_options.glossy != GlossyStrategy::bsdf;
+    if (!want_diffuse && !want_glossy) return out;
+    const glm::vec3 ng = s.ng_facing();
     const glm::vec3 origin = offset_ray_origin(s.p, ng);
     for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
         if (m_scene.lights[li].type == LightType::environment) { // h9b: environment_direct.hpp (MIS)
-            e += environment_irradiance(m_scene, li, s, area_samples, rng);
+            // The diffuse lobe as its albedo / pi; glossy lobes meet the environment by BSDF sampling only.
+            if (want_diffuse) out.diffuse += bsdf.albedo().d * (1.0f / kPi) * environment_irradiance(m_scene, li, s, area_samples, rng);
             continue;
         }
-        glm::vec3 sum(0.0f);
+        Direct sum;
         for (int i = 0; i < n; ++i) {
             // Stratified over the light where the count is a square.
             glm::vec3 u(rng.uniform(), rng.uniform(), rng.uniform());
             const glm::vec2 uv = stratify(i, n, {u.x, u.y});
             u = {uv.x, uv.y, u.z};
             const DirectSample ds = sample_direct(m_scene, li, s.p, u);
-            const float cos_g = glm::dot(ds.wi, ng);
-            const float cos_s = glm::dot(ds.wi, ns);
-            if (cos_g <= 0.0f || cos_s <= 0.0f) continue;
+            if (glm::dot(ds.wi, ng) <= 0.0f) continue;
             if (!(ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f)) continue;
+            const glm::vec3 fd = want_diffuse ? bsdf.eval_diffuse(ds.wi) : glm::vec3(0.0f);
+            glm::vec3 fg = want_glossy ? bsdf.eval_glossy(ds.wi) : glm::vec3(0.0f);
+            if (!any_positive(fd) && !any_positive(fg)) continue;
             if (!light_visible(m_scene, s.p, origin, ds)) continue;
-            sum += ds.irradiance * cos_s;
+            if (ds.pdf > 0.0f && any_positive(fg) && m_options.glossy == GlossyStrategy::mis)
+                fg *= power_heuristic(float(n), ds.pdf, float(glossy_samples), bsdf.pdf_glossy(ds.wi));
+            sum.diffuse += fd * ds.irradiance;
+            sum.glossy += fg * ds.irradiance;
         }
-        e += sum / float(n);
+        out.diffuse += sum.diffuse / float(n);
+        out.glossy += sum.glossy / float(n);
     }
-    return e;
+    return out;
 }
 
 glm::vec3 Integrator::caustic_irradiance(const Surface& s) const {
@@ -87,113 +126,137 @@ glm::vec3 Integrator::caustic_irradiance(const Surface& s) const {
     return estimate_irradiance(*m_maps.caustic_tree, m_maps.caustic, q);
 }
 
-std::optional<Integrator::DiffuseEnd> Integrator::follow_to_diffuse(Ray ray, Rng& rng) const {
-    glm::vec3 throughput(1.0f);
-    for (int bounce = 0; bounce <= kMaxFollowBounces; ++bounce) {
-        const Hit hit = m_scene.bvh->intersect(ray);
-        if (!hit.valid()) return std::nullopt;
-        const Surface s = make_surface(m_scene, ray, hit);
-        throughput *= medium_transmittance(s, hit.t);
-        const Material& m = *s.material;
-        if (m.is_diffuse()) return DiffuseEnd{s, throughput};
-        if (!m.is_specular()) return std::nullopt;
-        // Pure specular surface: continue by Russian roulette over s and t.
-        const Coefficients c = coefficients_at(s, ray.dir);
-        const EventChoice ch = choose_event(c, throughput, rng.uniform());
-        glm::vec3 dir;
-        if (ch.event == Event::specular) {
-            const float lobe = sample_specular(s, ray.dir, {rng.uniform(), rng.uniform()}, dir);
-            if (!(lobe > 0.0f)) return std::nullopt;
-            throughput *= lobe;
-        } else if (ch.event == Event::transmit) {
-            if (!sample_transmission(s, ray.dir, dir)) return std::nullopt;
-        } else {
-            return std::nullopt;
+glm::vec3 Integrator::follow_gather(Ray ray, Rng& rng) const {
+    const Hit hit = m_scene.bvh->intersect(ray);
+    if (!hit.valid()) return glm::vec3(0.0f);
+    return follow_gather(ray, hit, make_surface(m_scene, ray, hit), rng);
+}
+
+glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const {
+    glm::vec3 beta(1.0f);
+    for (int bounce = 0; bounce < kGatherCap; ++bounce) {
+        beta *= medium_transmittance(s, hit.t);
+        const GltfBsdf bsdf(s, ray.dir, m_bsdf);
+        // The photon tracer's roulette over d / s / t (without absorption: it only adds noise here).
+        const EventChoice ch = choose_event(bsdf.albedo(), beta, rng.uniform(), false);
+        if (ch.event == Event::absorb) return glm::vec3(0.0f);
+        if (ch.event == Event::diffuse) {
+            // Radiance leaving the gather point: its diffuse albedo / pi times the precomputed irradiance.
+            const glm::vec3 e = m_maps.lookup_irradiance(s.p, s.ng_facing());
+            return beta * ch.weight * (1.0f / kPi) * e;
         }
-        throughput *= ch.weight;
-        ray = spawn(s, dir);
+        const BsdfSample smp = sample_event(bsdf, ch.event, {rng.uniform(), rng.uniform()}, rng.uniform());
+        if (!smp.ok) return glm::vec3(0.0f);
+        beta *= smp.weight / ch.probability;
+        const float q = survive(bounce, beta, rng);
+        if (!(q > 0.0f)) return glm::vec3(0.0f);
+        beta /= q;
+        ray = spawn(s, smp.wi);
+        hit = m_scene.bvh->intersect(ray);
+        if (!hit.valid()) return glm::vec3(0.0f);
+        s = make_surface(m_scene, ray, hit);
     }
-    return std::nullopt;
+    return glm::vec3(0.0f);
 }
 
 glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) const {
     if (!m_plan.indirect || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
+    // Irradiance (view-independent, so h10's world-space cache can hold it):
+    // cosine-distributed rays, E = pi mean(L). The diffuse lobe's albedo at the
+    // shading point turns it into radiance.
+    const Frame3 frame(s.ns_facing());
+    const glm::vec3 ng = s.ng_facing();
     glm::vec3 sum(0.0f);
     for (int i = 0; i < rays; ++i) {
         glm::vec2 u(rng.uniform(), rng.uniform());
         u = stratify(i, rays, u);
-        const glm::vec3 dir = sample_diffuse(s, u);
-        const auto end = follow_to_diffuse(spawn(s, dir), rng);
-        if (!end) continue;
-        // Radiance leaving the gather point: d/pi times its precomputed irradiance.
-        const glm::vec3 e = m_maps.lookup_irradiance(end->surface.p, end->surface.ng_facing());
-        sum += end->throughput * nominal_dst(end->surface.params).d * (1.0f / kPi) * e;
+        glm::vec3 dir = frame.to_world(square_to_cosine_hemisphere(u));
+        // Keep it above the geometric surface, where the shading normal tilts away.
+        if (glm::dot(dir, ng) <= 0.0f) dir = reflect(dir, ng);
+        sum += follow_gather(spawn(s, glm::normalize(dir)), rng);
     }
-    // Cosine-weighted sampling: E = pi * mean(L).
     return sum * (kPi / float(rays));
 }
 
-glm::vec3 Integrator::diffuse_radiance(const Surface& s, const glm::vec3&, int depth, Rng& rng) const {
-    const glm::vec3 albedo = nominal_dst(s.params).d * (1.0f / kPi);
-    glm::vec3 e(0.0f);
-    if (m_plan.direct) e += direct_irradiance(s, depth == 0 ? m_settings.area_samples : 1, rng);
-    e += cached_caustic_irradiance(s); // h10 cache
+glm::vec3 Integrator::diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, Rng& rng) const {
+    glm::vec3 l = bsdf.albedo().d * (1.0f / kPi) * caustic_irradiance(s);
     const int rays = depth <= kBranchDepth ? m_settings.gather_rays : std::max(1, m_settings.gather_rays / 4);
-    e += cached_gather_irradiance(s, rays, rng); // h10 cache
-    return albedo * e;
+    l += gather_radiance(s, bsdf, rays, rng);
+    return l;
 }
 
-glm::vec3 Integrator::specular_radiance(const Surface& s, const Ray& in, int depth, Rng& rng,
-                                        int glossy_samples) const {
+glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const glm::vec3& beta,
+                                        Rng& rng, int glossy_samples, const glm::vec3& glossy_direct) const {
     if (depth >= m_settings.max_specular_depth) return glm::vec3(0.0f);
-    const Coefficients c = coefficients_at(s, in.dir);
-    const bool has_s = max_component(c.s) > 0.0f, has_t = max_component(c.t) > 0.0f;
+    const bool has_s = bsdf.has_specular(), has_t = bsdf.has_transmission();
     if (!has_s && !has_t) return glm::vec3(0.0f);
 
-    auto reflected = [&]() {
-        const int n = (s.params.roughness >= kSmoothRoughness && !(s.params.transmission > 0.0f)) ? glossy_samples : 1;
-        glm::vec3 sum(0.0f);
+    auto reflected = [&](const glm::vec3& b) {
+        if (!bsdf.glossy()) {
+            const BsdfSample smp = bsdf.sample_specular({0.5f, 0.5f});
+            if (!smp.ok) return glm::vec3(0.0f);
+            return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, rng);
+        }
+        const int n = glossy_samples;
+        const int area = depth == 0 ? m_settings.area_samples : 1;
+        glm::vec3 sum = glossy_direct * float(n);
+        const RayOrigin origin{0.0f, float(n), float(area), s.p};
         for (int i = 0; i < n; ++i) {
-            glm::vec3 dir;
-            const float lobe = sample_specular(s, in.dir, {rng.uniform(), rng.uniform()}, dir);
-            if (lobe > 0.0f) sum += lobe * radiance(spawn(s, dir), depth + 1, rng);
+            const BsdfSample smp = bsdf.sample_specular({rng.uniform(), rng.uniform()}, rng.uniform());
+            if (!smp.ok) continue;
+            RayOrigin o = origin;
+            o.bsdf_pdf = smp.pdf;
+            sum += smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, o, rng);
         }
         return sum / float(n);
     };
-    auto transmitted = [&]() {
-        glm::vec3 dir;
-        if (!sample_transmission(s, in.dir, dir)) return glm::vec3(0.0f);
-        return radiance(spawn(s, dir), depth + 1, rng);
+    auto transmitted = [&](const glm::vec3& b) {
+        const BsdfSample smp = bsdf.sample_transmission();
+        if (!smp.ok) return glm::vec3(0.0f);
+        return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, rng);
     };
 
     if (depth < kBranchDepth || !(has_s && has_t)) {
         glm::vec3 l(0.0f);
-        if (has_s) l += c.s * reflected();
-        if (has_t) l += c.t * transmitted();
+        if (has_s) l += reflected(beta);
+        if (has_t) l += transmitted(beta);
         return l;
     }
     // Deep in a dielectric: follow one branch, chosen by its weight.
-    const float ps = max_component(c.s) / (max_component(c.s) + max_component(c.t));
-    if (rng.uniform() < ps) return c.s * reflected() / ps;
-    return c.t * transmitted() / (1.0f - ps);
+    const float ms = max_component(bsdf.albedo().s), mt = max_component(bsdf.albedo().t);
+    const float ps = ms / (ms + mt);
+    if (rng.uniform() < ps) return reflected(beta / ps) / ps;
+    return transmitted(beta / (1.0f - ps)) / (1.0f - ps);
 }
 
-glm::vec3 Integrator::radiance(const Ray& ray, int depth, Rng& rng) const {
+glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_in, const RayOrigin& origin,
+                               Rng& rng) const {
+    const float q = survive(depth, beta_in, rng);
+    if (!(q > 0.0f)) return glm::vec3(0.0f);
     const Hit hit = m_scene.bvh->intersect(ray);
     if (!hit.valid()) return m_plan.emitted ? environment_radiance(m_scene, ray.dir) : glm::vec3(0.0f); // h9b
     const Surface s = make_surface(m_scene, ray, hit);
-    glm::vec3 l = emitted(s);
-    if (s.material->is_diffuse()) l += diffuse_radiance(s, -ray.dir, depth, rng);
-    if (s.material->is_specular() && m_plan.specular) l += specular_radiance(s, ray, depth, rng, 1);
-    return medium_transmittance(s, hit.t) * l;
+    const glm::vec3 tr = medium_transmittance(s, hit.t);
+    const GltfBsdf bsdf(s, ray.dir, m_bsdf);
+    const glm::vec3 beta = beta_in * tr / q;
+    const Direct direct = direct_light(s, bsdf, depth == 0 ? m_settings.area_samples : 1, 1, rng);
+    glm::vec3 l = emitted(s, ray, hit, origin);
+    if (bsdf.has_diffuse()) l += direct.diffuse + diffuse_radiance(s, bsdf, depth, rng);
+    if (m_plan.specular) l += specular_radiance(s, bsdf, depth, beta, rng, 1, direct.glossy);
+    return tr * l / q;
+}
+
+glm::vec3 Integrator::photons_view(const Surface& s, const Hit& hit, const Ray& ray, Rng& rng) const {
+    return follow_gather(ray, hit, s, rng);
 }
 
 LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) const {
     LayerSample out;
     std::optional<Surface> hit_surface;
+    Hit hit;
     {
         ScopedClock t(clock, ComponentClock::camera);
-        const Hit hit = m_scene.bvh->intersect(ray);
+        hit = m_scene.bvh->intersect(ray);
         if (!hit.valid()) {
             if (m_plan.emitted) out.emitted = environment_radiance(m_scene, ray.dir); // h9b: the environment seen
             return out;
@@ -201,38 +264,34 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
         hit_surface = make_surface(m_scene, ray, hit);
     }
     const Surface& s = *hit_surface;
-    const Material& m = *s.material;
-    out.emitted = emitted(s);
-
-    if (m.is_diffuse()) {
-        const glm::vec3 albedo = nominal_dst(s.params).d * (1.0f / kPi);
-        if (m_plan.direct) {
-            ScopedClock t(clock, ComponentClock::direct);
-            out.direct = albedo * direct_irradiance(s, m_settings.area_samples, rng);
-        }
+    const GltfBsdf bsdf(s, ray.dir, m_bsdf);
+    out.emitted = emitted(s, ray, hit, {});
+    Direct direct;
+    {
+        ScopedClock t(clock, ComponentClock::direct);
+        direct = direct_light(s, bsdf, m_settings.area_samples, m_settings.glossy_samples, rng);
+        out.direct = direct.diffuse;
+    }
+    if (bsdf.has_diffuse()) {
         if (m_plan.caustic) {
             ScopedClock t(clock, ComponentClock::caustic);
-            out.caustic = albedo * cached_caustic_irradiance(s); // h10 cache
+            out.caustic = bsdf.albedo().d * (1.0f / kPi) * cached_caustic_irradiance(s); // h10 cache
         }
         if (m_plan.indirect) {
             ScopedClock t(clock, ComponentClock::indirect);
-            out.indirect = albedo * cached_gather_irradiance(s, m_settings.gather_rays, rng); // h10 cache
+            out.indirect = bsdf.albedo().d * (1.0f / kPi) *
+                           cached_gather_irradiance(s, m_settings.gather_rays, rng); // h10 cache
         }
     }
-    if (m.is_specular() && m_plan.specular) {
+    if (m_plan.specular) {
         ScopedClock t(clock, ComponentClock::specular);
-        out.specular = specular_radiance(s, ray, 0, rng, m_settings.glossy_samples);
+        out.specular =
+            specular_radiance(s, bsdf, 0, glm::vec3(1.0f), rng, m_settings.glossy_samples, direct.glossy);
     }
     if (m_plan.photons) {
         ScopedClock t(clock, ComponentClock::photons);
         Rng view_rng = rng;
-        std::optional<DiffuseEnd> end;
-        if (m.is_diffuse()) end = DiffuseEnd{s, glm::vec3(1.0f)};
-        else end = follow_to_diffuse(ray, view_rng);
-        if (end) {
-            const glm::vec3 e = m_maps.lookup_irradiance(end->surface.p, end->surface.ng_facing());
-            out.photons = end->throughput * nominal_dst(end->surface.params).d * (1.0f / kPi) * e;
-        }
+        out.photons = photons_view(s, hit, ray, view_rng);
     }
     return out;
 }

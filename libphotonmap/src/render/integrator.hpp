@@ -8,12 +8,14 @@
 #include "../photons/photon_maps_data.hpp"
 #include "../sampling/rng.hpp"
 #include "../scene/scene_data.hpp"
+#include "../shading/gltf_bsdf.hpp"
 #include "../shading/surface.hpp"
 #include <photonmap/settings.hpp>
 
 #include <glm/vec3.hpp>
 #include <array>
 #include <optional>
+#include <vector>
 
 namespace pm::detail {
 
@@ -25,6 +27,13 @@ struct ComponentClock {
     static constexpr int kClockEvery = 16;
     std::array<double, count> seconds{};
     bool active = true;
+};
+
+// Internal and testing options.
+enum class GlossyStrategy { mis, light, bsdf }; // how direct light reaches glossy lobes from area lights
+
+struct IntegratorOptions {
+    GlossyStrategy glossy = GlossyStrategy::mis;
 };
 
 struct LayerSample {
@@ -42,30 +51,48 @@ struct RenderPlan {
     bool record_caches = false; // h10 cache: read/fill the maps' world-space caches (src/cache/)
 };
 
+// How a ray was sampled, for MIS weights on the emitters it hits.
+struct RayOrigin {
+    float bsdf_pdf = 0.0f;   // solid-angle density of the BSDF sample; 0: camera or delta lobe
+    float bsdf_count = 1.0f; // BSDF samples taken at the vertex
+    float light_count = 1.0f; // light samples per area light taken there
+    glm::vec3 from{0.0f};    // the vertex
+};
+
 class Integrator {
 public:
     Integrator(const SceneData& scene, const PhotonMapsData& maps, const RenderSettings& settings,
-               const RenderPlan& plan);
+               const RenderPlan& plan, const IntegratorOptions& options = {});
 
     LayerSample sample(const Ray& camera_ray, Rng& rng, ComponentClock& clock) const;
 
 private:
-    // Full radiance along a ray (every component), for specular chains.
-    glm::vec3 radiance(const Ray& ray, int depth, Rng& rng) const;
-    // Diffuse reflected radiance at a surface: direct + caustic + indirect.
-    glm::vec3 diffuse_radiance(const Surface& s, const glm::vec3& wo, int depth, Rng& rng) const;
-    glm::vec3 direct_irradiance(const Surface& s, int area_samples, Rng& rng) const;
-    glm::vec3 caustic_irradiance(const Surface& s) const;
-    glm::vec3 gather_irradiance(const Surface& s, int rays, Rng& rng) const;
-    // Radiance reflected and transmitted by the specular part of s.
-    glm::vec3 specular_radiance(const Surface& s, const Ray& in, int depth, Rng& rng, int glossy_samples) const;
-    // Follows a ray through mirrors and glass to the first diffuse hit.
-    struct DiffuseEnd {
-        Surface surface;
-        glm::vec3 throughput;
+    // Full radiance along a ray (every component), for specular chains; beta is
+    // the throughput so far (Russian roulette past kMinDepth).
+    glm::vec3 radiance(const Ray& ray, int depth, const glm::vec3& beta, const RayOrigin& origin, Rng& rng) const;
+    // Next-event estimation for every light: f |cos| E per lobe, the glossy part MIS-weighted.
+    struct Direct {
+        glm::vec3 diffuse{0.0f}, glossy{0.0f};
     };
-    std::optional<DiffuseEnd> follow_to_diffuse(Ray ray, Rng& rng) const;
-    glm::vec3 emitted(const Surface& s) const;
+    // glossy_samples: BSDF samples the glossy lobe takes at this vertex (for the MIS weight).
+    Direct direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples, int glossy_samples, Rng& rng) const;
+    glm::vec3 caustic_irradiance(const Surface& s) const;
+    // Indirect diffuse irradiance: cosine-distributed final-gather rays.
+    glm::vec3 gather_irradiance(const Surface& s, int rays, Rng& rng) const;
+    // Radiance a gather ray brings back: at each hit the d/s/t roulette of the
+    // photon tracer picks the irradiance lookup (d) or a continuation (s, t).
+    glm::vec3 follow_gather(Ray ray, Rng& rng) const;
+    glm::vec3 follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const;
+    // The global map seen directly: follow_gather from the camera hit.
+    glm::vec3 photons_view(const Surface& s, const Hit& hit, const Ray& ray, Rng& rng) const;
+    // Diffuse reflected radiance at a surface from caustics + indirect (direct is the caller's).
+    glm::vec3 diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, Rng& rng) const;
+    // Radiance reflected and transmitted by the specular lobes (glossy NEE included).
+    // glossy_direct: the MIS-weighted next-event estimate on the glossy lobe.
+    glm::vec3 specular_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const glm::vec3& beta, Rng& rng,
+                                int glossy_samples, const glm::vec3& glossy_direct) const;
+    // Emitted radiance towards the ray, MIS-weighted when a BSDF sample found it.
+    glm::vec3 emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const;
 
     // h10 cache (integrator_cache.cpp): I3 and I4 through the maps' world-space
     // record caches when the plan allows, else the per-sample estimates above.
@@ -77,7 +104,10 @@ private:
     const PhotonMapsData& m_maps;
     RenderSettings m_settings;
     RenderPlan m_plan;
+    IntegratorOptions m_options;
+    BsdfOptions m_bsdf;
     float m_caustic_radius;
+    std::vector<int> m_light_of_mesh; // area light index per mesh, -1 for none
 };
 
 } // namespace pm::detail

@@ -110,6 +110,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     struct PixelSum {
         detail::LayerSample sum;
         int taken = 0;
+        int finite = 0; // taken minus the non-finite ones: the divisor
         double mean = 0.0, m2 = 0.0; // Welford over the samples' mean channel
     };
     auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
@@ -122,11 +123,13 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
             ++ps.taken;
             const glm::vec3 sum = ls.emitted + ls.direct + ls.specular + ls.caustic + ls.indirect;
-            // Last line of defence: a non-finite sample is dropped and counted, never written.
+            // Last line of defence: a non-finite sample is dropped and counted, never
+            // written; the pixel is the mean of its finite samples.
             if (!finite(sum) || !finite(ls.photons)) {
                 ++non_finite;
                 continue;
             }
+            ++ps.finite;
             ps.sum.emitted += ls.emitted;
             ps.sum.direct += ls.direct;
             ps.sum.specular += ls.specular;
@@ -143,7 +146,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         return (std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0)) * 3;
     };
     auto put_pixel = [&](int x, int y, const PixelSum& ps) {
-        const float inv = 1.0f / float(ps.taken);
+        const float inv = ps.finite > 0 ? 1.0f / float(ps.finite) : 0.0f;
         const std::size_t o = out_index(x, y);
         auto put = [&](Layer l, const glm::vec3& v) {
             auto& img = frame.layers[std::size_t(l)];
@@ -222,6 +225,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             // Re-read the first pass's sums from the frame (mean x count).
             PixelSum ps;
             ps.taken = spp;
+            ps.finite = spp; // the stored mean already is per finite sample
             const std::size_t o = out_index(x, y);
             auto get = [&](Layer l) {
                 const auto& img = frame.layers[std::size_t(l)];
@@ -261,8 +265,10 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         frame.aux = detail::render_aux_layers(scene.data(), camera, settings, region, options);
         frame.timings.push_back({"render: aux layers", std::chrono::duration<double>(Clock::now() - ta).count()});
     }
+    frame.non_finite_samples = non_finite.load();
     if (non_finite > 0)
-        frame.warnings.push_back(std::to_string(non_finite.load()) + " non-finite samples dropped");
+        frame.warnings.push_back(std::to_string(non_finite.load()) +
+                                 " non-finite samples dropped (each pixel averages its finite samples)");
     return frame;
 }
 

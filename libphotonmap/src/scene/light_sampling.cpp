@@ -16,6 +16,7 @@ struct AreaPoint {
     glm::vec3 p;
     glm::vec3 n; // unit geometric normal of the front (CCW) side
     glm::vec3 radiance_over_pdf{0.0f}; // L at p over its pdf by area
+    std::size_t triangle = 0;
 };
 
 AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2 u, float u_tri) {
@@ -28,7 +29,7 @@ AreaPoint sample_area_point(const SceneData& scene, std::size_t light, glm::vec2
     const glm::vec2 bary = square_to_triangle(u);
     const AreaLightSampler& sampler = scene.area_samplers[light];
     return {a + bary.x * (b - a) + bary.y * (c - a), glm::normalize(glm::cross(b - a, c - a)),
-            emitted_radiance(scene, mesh, std::uint32_t(t), bary) * sampler.area_over_pmf[t]};
+            emitted_radiance(scene, mesh, std::uint32_t(t), bary) * sampler.area_over_pmf[t], t};
 }
 
 } // namespace
@@ -130,7 +131,10 @@ DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm:
         if (cos_l <= 0.0f) return s;
         // Triangle t with pmf p_t, uniform in it: pdf_area = p_t / A_t, so
         // E = L(x) cos_l A_t / (p_t d^2) (times cos at p by the caller).
+        const float area_over_pmf = scene.area_samplers[light].area_over_pmf[ap.triangle];
         s.irradiance = ap.radiance_over_pdf * (cos_l / d2);
+        s.radiance = ap.radiance_over_pdf / area_over_pmf;
+        s.pdf = d2 / (cos_l * area_over_pmf);
         return s;
     }
     case LightType::environment: { // environment_map.hpp: u.xy picks the direction
@@ -144,6 +148,19 @@ DirectSample sample_direct(const SceneData& scene, std::size_t light, const glm:
     }
     }
     return s;
+}
+
+float light_pdf(const SceneData& scene, std::size_t light, const glm::vec3& p, const LightHit& hit) {
+    const Light& l = scene.lights[light];
+    if (l.type != LightType::area || !std::isfinite(hit.distance)) return 0.0f;
+    (void)p;
+    const AreaLightSampler& sampler = scene.area_samplers[light];
+    if (hit.triangle >= sampler.area_over_pmf.size()) return 0.0f;
+    float cos_l = -glm::dot(hit.wi, hit.n);
+    if (scene.materials[scene.meshes[l.mesh].material].double_sided) cos_l = std::abs(cos_l);
+    if (cos_l <= 0.0f || !(sampler.area_over_pmf[hit.triangle] > 0.0f)) return 0.0f;
+    // Triangle by its pmf, uniform in it: pdf_area = p_t / A_t.
+    return hit.distance * hit.distance / (cos_l * sampler.area_over_pmf[hit.triangle]);
 }
 
 } // namespace pm::detail

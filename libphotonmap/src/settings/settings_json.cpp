@@ -56,6 +56,7 @@ const std::map<std::string, Field<PhotonSettings>>& photon_fields() {
         {"global_radius", number_field(&PhotonSettings::global_radius)},
         {"irradiance_stride", number_field(&PhotonSettings::irradiance_stride)},
         {"seed", number_field(&PhotonSettings::seed)},
+        {"energy_compensation", number_field(&PhotonSettings::energy_compensation)},
         {"caustics", toggle_field(&PhotonSettings::caustics)},
         {"global_map", toggle_field(&PhotonSettings::global_map)},
     };
