@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace {
 
 // A room lit by a 3 cm square emitter of power `watts` (radiance P / (pi A))
@@ -103,7 +105,10 @@ TEST(ExtremeValues, AlbedoExactlyZeroAbsorbsEverything) {
 TEST(ExtremeValues, DiffusePlusSpecularExactlyOneNeverGains) {
     // metallic 0.5 over a white base, smooth: d + s = 1 exactly (a perfect
     // mirror half). In a closed box no photon is absorbed; every hit stores,
-    // so the stored power is Phi x max_depth and never more.
+    // so the stored power is Phi x max_depth (in expectation: the glTF base's
+    // reciprocal scaling makes one diffuse bounce carry (1 - A(mu_i)) / (1 - A_avg)
+    // of the power, at most (1 - F0) / (1 - F0 - (1 - F0) / 21) = 1.05 here,
+    // so a photon's power is bounded by 1.05^depth, not by its start).
     pm::test::GltfBuilder b;
     const int m = b.raw_material({{"pbrMetallicRoughness",
                                    {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.5}, {"roughnessFactor", 0.0}}},
@@ -116,9 +121,10 @@ TEST(ExtremeValues, DiffusePlusSpecularExactlyOneNeverGains) {
     ASSERT_TRUE(pm::stress::photons_ok(*maps));
     const double phi = 4.0 * M_PI;
     const double stored = pm::stress::stored_power(maps->data().global).x;
-    EXPECT_LE(stored, phi * 20 * (1.0 + 1e-5));
-    EXPECT_GE(stored, phi * 20 * 0.999);
-    EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0) * (1.0f + 1e-5f));
+    EXPECT_LE(stored, phi * 20 * (1.0 + 2e-3));
+    EXPECT_GE(stored, phi * 20 * 0.998);
+    const double per_bounce = 0.96 / (1.0 - (0.04 + 0.96 / 21.0));
+    EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0 * std::pow(per_bounce, 20)));
     const pm::Frame f = pm::render(*scene, *maps, scene->camera(0), pm::stress::small_render(8, 1, 4));
     ASSERT_TRUE(pm::stress::frame_ok(f));
 }
@@ -187,6 +193,8 @@ TEST(ExtremeValues, FactorsAboveOneInAFileAreClampedOrRefused) {
     const pm::Material& mat = scene->materials()[0];
     for (int c = 0; c < 3; ++c) EXPECT_LE(mat.nominal.d[c] + mat.nominal.s[c] + mat.nominal.t[c], 1.0f);
     const double phi = 4.0 * M_PI;
-    EXPECT_LE(pm::stress::stored_power(maps->data().global).x, phi * 20 * (1.0 + 1e-5));
-    EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0) * (1.0f + 1e-5f));
+    EXPECT_LE(pm::stress::stored_power(maps->data().global).x, phi * 20 * (1.0 + 2e-3));
+    // F0 = 0.25 (ior 3): one diffuse bounce carries at most 0.75 / (1 - 0.25 - 0.75 / 21) of the power.
+    const double per_bounce = 0.75 / (1.0 - (0.25 + 0.75 / 21.0));
+    EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0 * std::pow(per_bounce, 20)));
 }

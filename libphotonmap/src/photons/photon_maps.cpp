@@ -54,17 +54,10 @@ glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3&
         if (glm::dot(ip.normal, normal) >= 0.7f) return ip.irradiance;
     }
     // No precomputed point on this surface within the radius (a small or thin
-    // object, a sparse corner): estimate from the photons directly ...
+    // object, a sparse corner): estimate from the photons directly. Nothing
+    // farther is used: beyond the radius lies another room as often as not.
     const EstimateQuery q{p, normal, std::size_t(settings.global_k), global_radius};
-    const glm::vec3 e = estimate_irradiance(*global_tree, global, q);
-    if (e.x + e.y + e.z > 0.0f) return e;
-    // ... and where no photon is near either, take the nearest point facing the same way.
-    irradiance_tree->knn(p, 16, INFINITY, found);
-    for (const Neighbor& nb : found) {
-        const IrradiancePoint& ip = irradiance[nb.index];
-        if (glm::dot(ip.normal, normal) >= 0.7f) return ip.irradiance;
-    }
-    return glm::vec3(0.0f);
+    return estimate_irradiance(*global_tree, global, q);
 }
 
 } // namespace detail

@@ -44,8 +44,7 @@ struct PhotonMapsData {
 
     // Irradiance at the nearest precomputed point on a surface facing like
     // `normal` within the global radius; where there is none, a direct k-NN
-    // estimate from the global photons, then the nearest such point at any
-    // distance. Zero only where the map has nothing facing that way.
+    // estimate from the global photons within that radius.
     glm::vec3 lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const;
 };
 

@@ -179,10 +179,9 @@ glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) co
 }
 
 glm::vec3 Integrator::diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, Rng& rng) const {
-    glm::vec3 l = bsdf.albedo().d * (1.0f / kPi) * caustic_irradiance(s);
     const int rays = depth <= kBranchDepth ? m_settings.gather_rays : std::max(1, m_settings.gather_rays / 4);
-    l += gather_radiance(s, bsdf, rays, rng);
-    return l;
+    const glm::vec3 e = cached_caustic_irradiance(s) + cached_gather_irradiance(s, rays, rng); // h10 caches
+    return bsdf.albedo().d * (1.0f / kPi) * e;
 }
 
 glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const glm::vec3& beta,
