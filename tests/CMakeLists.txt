@@ -1,5 +1,5 @@
 # Every suite registers itself with CTest; labels: library, validation,
-# service, clients, browser, stress, slow, scaleout, deploy.
+# service, clients, browser, stress, slow, scaleout, deploy, accuracy.
 # The Python that runs the pytest suites (tests/cli, tests/clients).
 set(PHOTONMAP_CLIENTS_PYTHON "" CACHE FILEPATH
     "Python >= 3.11 with pytest (and selenium for the browser test); empty: search")
@@ -47,3 +47,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/CMakeLists.txt)
   add_subdirectory(scaleout)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/deploy.cmake)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/CMakeLists.txt)
+  add_subdirectory(accuracy)
+endif()

@@ -1,0 +1,16 @@
+# End-to-end accuracy tests through the public API (issue 8): scenes with
+# independent references held by region, and closed-form answers (a GGX
+# highlight, mixed-material and diffuse furnaces). Label `accuracy`; all fast.
+find_package(GTest REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+
+add_executable(accuracy_tests
+  test_diffuse_furnace.cpp
+  test_glossy_highlight.cpp
+  test_mixed_furnace.cpp
+  test_reference_scenes.cpp
+)
+target_link_libraries(accuracy_tests PRIVATE photonmap nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(accuracy_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+include(GoogleTest)
+gtest_discover_tests(accuracy_tests PROPERTIES LABELS accuracy DISCOVERY_TIMEOUT 60)
