@@ -194,7 +194,7 @@ def test_same_upload_twice_is_one_scene_and_one_build(server, cornell_bytes):
     assert first.status_code == 202 and second.status_code == 200, (first.text, second.text)
     assert first.json()["id"] == second.json()["id"]
     # Equivalent spellings of the same settings are the same scene.
-    spelled = server.upload(cornell_bytes, {**params, "max_depth": 16})
+    spelled = server.upload(cornell_bytes, {**params, "max_depth": 64})
     assert spelled.status_code == 200 and spelled.json()["id"] == first.json()["id"]
     other = server.upload(cornell_bytes, {**params, "seed": 12})
     assert other.json()["id"] != first.json()["id"]

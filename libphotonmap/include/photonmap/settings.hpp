@@ -16,8 +16,9 @@ struct PhotonSettings {
     std::uint64_t global_photons = 200'000;
     // Photons emitted for the caustic map; only L S+ D paths are kept.
     std::uint64_t caustic_photons = 2'000'000;
-    // Bounces after which a photon path stops (Russian roulette usually ends it first).
-    int max_depth = 16;
+    // Safety cap on bounces per photon path: Russian roulette ends paths, and a
+    // cap of 16 lost 2 % in a bright mixed-material furnace (a^16 of the light).
+    int max_depth = 64;
     // Nearest photons used for the irradiance precomputed at global photons.
     int global_k = 64;
     // Maximum gather radius of the global estimate, as a fraction of the

@@ -42,7 +42,6 @@ glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& pho
     }
     // The cone filter's weights integrate to 1/3 of the disc: divide by (1 - 2/3).
     float norm = q.filter == EstimateFilter::cone ? 3.0f : 1.0f;
-    if (full && q.filter == EstimateFilter::box && q.k > 1) norm *= float(q.k - 1) / float(q.k);
     return sum * (norm / (kPi * r2));
 }
 

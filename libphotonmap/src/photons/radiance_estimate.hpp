@@ -29,9 +29,10 @@ struct EstimateQuery {
 // query's surface, or lie on a surface facing another way, are rejected.
 // When fewer than k photons lie within max_radius the disc is the full
 // max_radius one, so sparse regions are not inflated; r never reaches 0.
-// When the k-th photon sets r, the box estimate counts (k-1)/k of the sum:
-// for a Poisson density (k-1)/(pi r_k^2) is unbiased where k/(pi r_k^2) is
-// high by 1/(k-1) (the cone filter already gives that photon weight 0).
+// An estimate at a stored photon must exclude that photon (EstimateQuery::
+// exclude). No further (k-1)/k factor: stored photons are spread more evenly
+// than a Poisson process (stratified emission), and with it the diffuse
+// furnace read 12 % low at k = 8 (tests/accuracy/test_diffuse_furnace.cpp).
 glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q);
 
 } // namespace pm::detail
