@@ -32,7 +32,12 @@ pm::Frame render_power(double watts) {
     ps.caustic_photons = 50'000;
     const auto maps = pm::PhotonMaps::build(*scene, ps);
     EXPECT_TRUE(pm::stress::photons_ok(*maps));
-    return pm::render(*scene, *maps, scene->camera(0), pm::stress::small_render(16, 2, 4));
+    // Uniform sampling: the adaptive pass refines where the error exceeds an
+    // absolute radiance (a display-referred threshold), so its sample counts,
+    // unlike the transport, are not linear in the light's power.
+    pm::RenderSettings rs = pm::stress::small_render(16, 2, 4);
+    rs.max_spp = rs.spp;
+    return pm::render(*scene, *maps, scene->camera(0), rs);
 }
 
 // A closed box of one material with a point light of power 4 pi inside.
