@@ -18,7 +18,8 @@ if(PHOTONMAP_FUZZ)
 
   # Over photonmapd's query parsing, compiled from the service's own source.
   if(EXISTS ${PROJECT_SOURCE_DIR}/service/src/query_params.cpp)
-    add_executable(fuzz_query_parser fuzz_query_parser.cpp ${PROJECT_SOURCE_DIR}/service/src/query_params.cpp)
+    add_executable(fuzz_query_parser fuzz_query_parser.cpp ${PROJECT_SOURCE_DIR}/service/src/query_params.cpp
+    ${PROJECT_SOURCE_DIR}/service/src/scene_lighting.cpp)
     target_include_directories(fuzz_query_parser PRIVATE ${PROJECT_SOURCE_DIR}/service/src)
     target_link_libraries(fuzz_query_parser PRIVATE photonmap)
     target_link_options(fuzz_query_parser PRIVATE -fsanitize=fuzzer)
