@@ -16,7 +16,7 @@ __version__ = "0.1.0"
 from .errors import (ApiError, BadRequest, BuildFailed, BuildTimeout, Conflict,  # noqa: E402
                      InternalError, InvalidScene, MethodNotAllowed, NotFound, NotReady,
                      OutOfMemory, PayloadTooLarge, PhotonmapError, QueueFull, RenderTimeout,
-                     ServerUnreachable, UnsupportedMediaType)
+                     ServerUnreachable, Unauthorized, UnsupportedMediaType)
 from .client import (DEFAULT_SERVER, LAYERS, PHOTON_SETTINGS, RENDER_SETTINGS, Client,  # noqa: E402
                      Frame, Upload, parse_metrics, parse_server_timing)
 from .camera_path import orbit_poses, path_body_from_json  # noqa: E402
@@ -28,6 +28,7 @@ __all__ = [
     "parse_metrics", "parse_server_timing", "orbit_poses", "path_body_from_json",
     "render_tiled", "tile_regions", "TiledFrame",
     "PhotonmapError", "ServerUnreachable", "BuildFailed", "BuildTimeout", "ApiError", "BadRequest",
+    "Unauthorized",
     "NotFound", "MethodNotAllowed", "Conflict", "PayloadTooLarge", "UnsupportedMediaType",
     "InvalidScene", "QueueFull", "NotReady", "InternalError", "RenderTimeout", "OutOfMemory", "pack_glb",
 ]

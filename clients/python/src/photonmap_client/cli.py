@@ -101,13 +101,17 @@ def _add_connection(p: argparse.ArgumentParser, default) -> None:
                    help=f"service URL (default $PHOTONMAP_SERVER or {DEFAULT_SERVER})")
     g.add_argument("--timeout", type=float, default=default, metavar="S",
                    help="seconds per HTTP request (default 120)")
+    # A token on the command line would show in `ps`: a file or the environment only.
+    g.add_argument("--token-file", default=default, metavar="FILE",
+                   help="bearer token for a server with --auth-tokens: the file's first line "
+                        "(default $PHOTONMAP_TOKEN)")
 
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="photonmap-client",
                                 description="Client for photonmapd, the photon-mapping render service.")
     _add_connection(p, argparse.SUPPRESS)
-    p.set_defaults(server=os.environ.get("PHOTONMAP_SERVER", DEFAULT_SERVER), timeout=120.0)
+    p.set_defaults(server=os.environ.get("PHOTONMAP_SERVER", DEFAULT_SERVER), timeout=120.0, token_file=None)
     p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     # --server/--timeout also after the command: `photonmap-client render ID --server URL`.
     common = argparse.ArgumentParser(add_help=False)
@@ -368,9 +372,24 @@ COMMANDS = {"upload": cmd_upload, "render": cmd_render, "path": cmd_path, "statu
             "delete": cmd_delete, "scenes": cmd_scenes, "health": cmd_health}
 
 
+def read_token(token_file: str | None) -> str | None:
+    """The bearer token: the first line of --token-file, else $PHOTONMAP_TOKEN, else none."""
+    if token_file is None:
+        return os.environ.get("PHOTONMAP_TOKEN") or None
+    with open(token_file, encoding="utf-8") as f:
+        token = f.readline().strip()
+    if not token:
+        raise ValueError(f"--token-file {token_file}: the first line is empty")
+    return token
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
-    client = Client(args.server, timeout=args.timeout)
+    try:
+        client = Client(args.server, timeout=args.timeout, token=read_token(args.token_file))
+    except (OSError, ValueError) as e:
+        _err(f"{args.command}: {e}")
+        return EXIT_USAGE
     try:
         return COMMANDS[args.command](client, args)
     except ApiError as e:

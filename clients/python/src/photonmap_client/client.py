@@ -225,10 +225,17 @@ class Client:
     (capped by ``max_retry_wait`` seconds) before the typed error is raised.
     503 ``timeout`` (RenderTimeout) and ``out_of_memory`` (OutOfMemory) are
     raised at once: the same request would fail the same way.
+
+    ``token``: sent as ``Authorization: Bearer TOKEN`` on every request, for a
+    server started with ``--auth-tokens`` (401 raises ``Unauthorized``). It is
+    kept out of ``repr`` and error messages.
     """
 
     def __init__(self, server: str = DEFAULT_SERVER, *, timeout: float = 120.0, retries: int = 3,
-                 max_retry_wait: float = 5.0):
+                 max_retry_wait: float = 5.0, token: str | None = None):
+        if token is not None and (not token or any(c.isspace() or not c.isprintable() for c in token)):
+            raise ValueError("token must be a non-empty string without spaces or control characters")
+        self._token = token
         self.server = server.rstrip("/")
         self.timeout = timeout
         self.retries = retries
@@ -285,6 +292,8 @@ class Client:
 
     def _send(self, method: str, url: str, body: bytes | None, content_type: str | None) -> Response:
         headers = {"User-Agent": f"photonmap_client/{__version__}", "Accept": "*/*"}
+        if self._token is not None:
+            headers["Authorization"] = f"Bearer {self._token}"
         if content_type:
             headers["Content-Type"] = content_type
         parts = urllib.parse.urlsplit(url)

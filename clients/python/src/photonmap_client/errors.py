@@ -60,6 +60,13 @@ class BadRequest(ApiError):
     code_name = "bad_request"
 
 
+class Unauthorized(ApiError):
+    """401 ``unauthorized``: the server runs with ``--auth-tokens`` and the
+    request carried no token or one it does not know (``Client(token=...)``,
+    ``$PHOTONMAP_TOKEN`` or ``--token-file``)."""
+    code_name = "unauthorized"
+
+
 class NotFound(ApiError):
     code_name = "not_found"
 
@@ -110,7 +117,7 @@ class OutOfMemory(ApiError):
 
 _BY_CODE: dict[str, type[ApiError]] = {
     cls.code_name: cls
-    for cls in (BadRequest, NotFound, MethodNotAllowed, Conflict, PayloadTooLarge,
+    for cls in (BadRequest, Unauthorized, NotFound, MethodNotAllowed, Conflict, PayloadTooLarge,
                 UnsupportedMediaType, InvalidScene, QueueFull, NotReady, InternalError, RenderTimeout,
                 OutOfMemory)
 }
@@ -118,7 +125,7 @@ _BY_CODE: dict[str, type[ApiError]] = {
 # When the body is not the documented JSON (a proxy in between, a crash),
 # fall back on the status code.
 _BY_STATUS: dict[int, type[ApiError]] = {
-    400: BadRequest, 404: NotFound, 405: MethodNotAllowed, 409: Conflict,
+    400: BadRequest, 401: Unauthorized, 404: NotFound, 405: MethodNotAllowed, 409: Conflict,
     413: PayloadTooLarge, 415: UnsupportedMediaType, 422: InvalidScene,
     429: QueueFull, 503: NotReady, 500: InternalError,
 }
