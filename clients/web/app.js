@@ -3,7 +3,9 @@
 // through URLs relative to this page, so it works wherever photonmapd serves it.
 "use strict";
 
-const LAYERS = ["combined", "direct", "specular", "caustic", "indirect", "emitted", "photons"];
+// The layer table is the server's (every scene resource carries it as
+// `layers`); until a scene arrives only `combined` is known.
+let LAYERS = [{ name: "combined", description: "the image", in_combined: false, source: "always" }];
 const POLL_MS = 300;
 const ORBIT_RAD_PER_PX = 0.01;
 const ZOOM_PER_WHEEL_UNIT = 0.0015;
@@ -195,8 +197,8 @@ function setSceneInfo(scene) {
   }
 }
 
-// Which layers the scene has (mirrors the renderer's plan: a layer exists
-// when its effect is called for and its photon map was built).
+// Which layers the scene has (mirrors the renderer's plan: each layer's
+// `source` says what the scene needs for it, e.g. a built photon map).
 function availableLayers(scene) {
   const fx = scene.effects || {};
   const on = (name) => !!(fx[name] && fx[name].enabled);
@@ -207,23 +209,45 @@ function availableLayers(scene) {
     if (toggle === "off") return false;
     return toggle === "on" || effect;
   };
-  const hasGlobal = built("global_emitted", ps.global_map, on("diffuse"));
-  return {
-    combined: true,
-    direct: on("light_reaches_scene") && (!scene.lights || scene.lights.length > 0),
+  const sources = {
+    always: true,
+    lights: on("light_reaches_scene") && (!scene.lights || scene.lights.length > 0),
     specular: on("specular"),
-    caustic: built("caustic_emitted", ps.caustics, on("caustics")),
-    indirect: hasGlobal,
-    emitted: on("emission"),
-    photons: hasGlobal,
+    caustic_map: built("caustic_emitted", ps.caustics, on("caustics")),
+    global_map: built("global_emitted", ps.global_map, on("diffuse")),
+    emission: on("emission") || on("environment"), // an environment is seen where rays escape
   };
+  const available = {};
+  for (const layer of scene.layers || LAYERS) available[layer.name] = !!sources[layer.source];
+  return available;
+}
+
+// One button per layer of the server's table (rebuilt when the table changes).
+function learnLayers(scene) {
+  const table = scene && scene.layers;
+  if (!Array.isArray(table) || !table.length || JSON.stringify(table) === JSON.stringify(LAYERS)) return;
+  LAYERS = table;
+  window.photonmapViewer.LAYERS = LAYERS;
+  const box = $("layers");
+  box.textContent = "";
+  for (const layer of LAYERS) {
+    const button = document.createElement("button");
+    button.type = "button";
+    button.dataset.layer = layer.name;
+    button.textContent = layer.name;
+    button.setAttribute("aria-pressed", String(layer.name === state.layer));
+    button.addEventListener("click", () => { if (!button.disabled) selectLayer(button.dataset.layer); });
+    box.append(button);
+  }
 }
 
 function setLayers(available) {
   for (const button of document.querySelectorAll("#layers button")) {
     const layer = button.dataset.layer;
+    const info = LAYERS.find((l) => l.name === layer);
     button.disabled = available ? !available[layer] : layer !== "combined";
-    button.title = button.disabled ? "this scene does not call for this layer" : `show the ${layer} layer`;
+    button.title = button.disabled ? "this scene does not call for this layer"
+                                   : `show the ${layer} layer${info && info.description ? `: ${info.description}` : ""}`;
   }
   if (available && !available[state.layer]) selectLayer("combined", false);
 }
@@ -450,6 +474,7 @@ async function refreshScenes(selectId) {
   const select = $("scene-select");
   try {
     const { scenes } = await (await api("v1/scenes")).json();
+    if (scenes.length) { learnLayers(scenes[0]); if (!state.scene) setLayers(null); }
     const keep = selectId ?? state.sceneId ?? "";
     select.textContent = "";
     select.append(new Option(scenes.length ? "—" : "(none uploaded)", ""));
@@ -475,6 +500,7 @@ function openScene(id, scene = null) {
   const view = recallView(id);
   state.orbit = view ? new Orbit(view) : null;
   state.useSceneCamera = !view;
+  learnLayers(scene);
   setLayers(null);
   setSceneInfo(scene);
   showCamera();
@@ -491,6 +517,7 @@ async function poll(token) {
   try {
     const scene = await (await api(sceneUrl(state.sceneId))).json();
     if (token !== state.pollToken) return;
+    learnLayers(scene);
     setBuildStatus(scene);
     setSceneInfo(scene);
     if (!state.orbit && initialView(scene)) {

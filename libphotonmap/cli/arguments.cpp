@@ -85,12 +85,6 @@ long parse_count(const std::string& flag, const std::string& v, const std::strin
     }
 }
 
-std::string layer_names() {
-    std::string s;
-    for (Layer l : kAllLayers) s += (s.empty() ? "" : ", ") + to_string(l);
-    return s;
-}
-
 std::string join(const std::vector<std::string>& v, const char* sep) {
     std::string s;
     for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;

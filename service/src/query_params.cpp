@@ -210,7 +210,7 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
             const auto layer = pm::layer_from_string(value);
             if (!layer)
                 throw QueryError(key, "layer: unknown layer '" + value +
-                                          "' (combined, direct, specular, caustic, indirect, emitted, photons)");
+                                          "' (" + pm::layer_names() + ")");
             q.layer = *layer;
         } else if (key == "format") {
             if (value == "png") q.format = ImageFormat::png;

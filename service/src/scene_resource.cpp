@@ -1,5 +1,6 @@
 #include "scene_resource.hpp"
 
+#include <photonmap/layers.hpp>
 #include <photonmap/settings_io.hpp>
 
 namespace pmd {
@@ -9,6 +10,17 @@ namespace {
 nlohmann::json decision(const pm::EffectDecision& d) { return {{"enabled", d.enabled}, {"reason", d.reason}}; }
 
 nlohmann::json vec(const glm::vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+// The library's layer table, so clients (the web viewer) need no list of their own.
+nlohmann::json layer_catalog() {
+    nlohmann::json out = nlohmann::json::array();
+    for (const pm::LayerInfo& l : pm::kLayers)
+        out.push_back({{"name", std::string(l.name)},
+                       {"description", std::string(l.description)},
+                       {"in_combined", l.in_combined},
+                       {"source", pm::to_string(l.source)}});
+    return out;
+}
 
 } // namespace
 
@@ -65,6 +77,7 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
         {"cached", entry && entry->cached},
         {"upload_bytes", stored.upload_bytes},
         {"created", stored.created},
+        {"layers", layer_catalog()},
     };
     if (entry && !entry->phase.empty()) r["phase"] = entry->phase;
     if (entry && entry->status == BuildStatus::failed)

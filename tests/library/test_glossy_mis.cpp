@@ -47,7 +47,7 @@ std::vector<Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
     rs.glossy_samples = 1;
     rs.area_samples = 1;
     RenderPlan plan;
-    plan.direct = plan.specular = plan.emitted = true;
+    for (pm::Layer l : {pm::Layer::direct, pm::Layer::specular, pm::Layer::emitted}) plan.plan(l);
     const Integrator integrator(scene->data(), maps->data(), rs, plan, IntegratorOptions{strategy});
     std::vector<Moments> out;
     ComponentClock clock;
@@ -59,7 +59,7 @@ std::vector<Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
         for (int i = 0; i < n; ++i) {
             Rng rng(11, RngDomain::tests, std::uint64_t(i));
             const LayerSample ls = integrator.sample(ray, rng, clock);
-            const double v = ls.specular.x + ls.direct.x;
+            const double v = ls[pm::Layer::specular].x + ls[pm::Layer::direct].x;
             s += v;
             s2 += v * v;
         }

@@ -2,6 +2,7 @@
 #include <cstdint>
 // A rendered frame: one linear RGB float image per component layer.
 #include <photonmap/camera.hpp>
+#include <photonmap/layers.hpp>
 #include <photonmap/settings.hpp>
 
 #include <array>
@@ -11,14 +12,6 @@
 #include <vector>
 
 namespace pm {
-
-enum class Layer { combined, direct, specular, caustic, indirect, emitted, photons };
-inline constexpr std::array<Layer, 7> kAllLayers{Layer::combined, Layer::direct, Layer::specular,
-                                                Layer::caustic, Layer::indirect, Layer::emitted,
-                                                Layer::photons};
-
-std::string to_string(Layer layer);
-std::optional<Layer> layer_from_string(const std::string& name);
 
 // Row-major, row 0 at the top, RGB interleaved, linear radiance.
 struct Image {
@@ -45,7 +38,7 @@ struct Frame {
     int width = 0;
     int height = 0;
     // Indexed by Layer; a layer the render plan skipped is absent (nullopt).
-    std::array<std::optional<Image>, kAllLayers.size()> layers;
+    std::array<std::optional<Image>, kLayerCount> layers;
     std::optional<AuxLayers> aux;
     Camera camera;             // what was rendered (for the EXR's worldToCamera / worldToNDC)
     RenderSettings settings;   // with which settings

@@ -6,6 +6,7 @@
 #include <photonmap/environment.hpp>
 #include <photonmap/error.hpp>
 #include <photonmap/frame.hpp>
+#include <photonmap/layers.hpp>
 #include <photonmap/image_io.hpp>
 #include <photonmap/image_metrics.hpp>
 #include <photonmap/light.hpp>

@@ -6,22 +6,32 @@
 namespace pm {
 
 std::string to_string(Layer layer) {
-    switch (layer) {
-    case Layer::combined: return "combined";
-    case Layer::direct: return "direct";
-    case Layer::specular: return "specular";
-    case Layer::caustic: return "caustic";
-    case Layer::indirect: return "indirect";
-    case Layer::emitted: return "emitted";
-    case Layer::photons: return "photons";
+    if (std::size_t(layer) >= kLayerCount) return "unknown";
+    return std::string(layer_info(layer).name);
+}
+
+std::string to_string(LayerSource source) {
+    switch (source) {
+    case LayerSource::always: return "always";
+    case LayerSource::lights: return "lights";
+    case LayerSource::specular: return "specular";
+    case LayerSource::caustic_map: return "caustic_map";
+    case LayerSource::global_map: return "global_map";
+    case LayerSource::emission: return "emission";
     }
     return "unknown";
 }
 
 std::optional<Layer> layer_from_string(const std::string& name) {
-    for (Layer l : kAllLayers)
-        if (to_string(l) == name) return l;
+    for (const LayerInfo& l : kLayers)
+        if (l.name == name) return l.id;
     return std::nullopt;
+}
+
+std::string layer_names() {
+    std::string s;
+    for (const LayerInfo& l : kLayers) s += (s.empty() ? "" : ", ") + std::string(l.name);
+    return s;
 }
 
 const Image& Frame::layer(Layer l) const {

@@ -24,7 +24,7 @@ constexpr int kGatherCap = 64;    // safety cap on a gather ray's specular conti
 
 class ScopedClock {
 public:
-    ScopedClock(ComponentClock& c, ComponentClock::Slot slot) : m_clock(c), m_slot(slot) {
+    ScopedClock(ComponentClock& c, std::size_t slot) : m_clock(c), m_slot(slot) {
         if (c.active) m_t0 = std::chrono::steady_clock::now(); // h10: sampled timers
     }
     ~ScopedClock() {
@@ -34,7 +34,7 @@ public:
 
 private:
     ComponentClock& m_clock;
-    ComponentClock::Slot m_slot;
+    std::size_t m_slot;
     std::chrono::steady_clock::time_point m_t0;
 };
 
@@ -63,10 +63,10 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
 
 glm::vec3 Integrator::emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const {
     const ShadingParams& p = s.params;
-    if (!m_plan.emitted || !any_positive(p.emission)) return glm::vec3(0.0f);
+    if (!m_plan[Layer::emitted] || !any_positive(p.emission)) return glm::vec3(0.0f);
     if (!(s.front || p.double_sided)) return glm::vec3(0.0f);
     // Found by sampling a glossy lobe: next-event estimation sampled this emitter too.
-    if (origin.bsdf_pdf > 0.0f && m_plan.direct && m_options.glossy != GlossyStrategy::bsdf) {
+    if (origin.bsdf_pdf > 0.0f && m_plan[Layer::direct] && m_options.glossy != GlossyStrategy::bsdf) {
         if (m_options.glossy == GlossyStrategy::light) return glm::vec3(0.0f);
         const int light = m_light_of_mesh[hit.mesh];
         if (light >= 0) {
@@ -80,9 +80,9 @@ glm::vec3 Integrator::emitted(const Surface& s, const Ray& ray, const Hit& hit, 
 Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples,
                                             int glossy_samples, Rng& rng) const {
     Direct out;
-    if (!m_plan.direct) return out;
+    if (!m_plan[Layer::direct]) return out;
     const bool want_diffuse = bsdf.has_diffuse();
-    const bool want_glossy = bsdf.glossy() && bsdf.has_specular() && m_plan.specular &&
+    const bool want_glossy = bsdf.glossy() && bsdf.has_specular() && m_plan[Layer::specular] &&
                              m_options.glossy != GlossyStrategy::bsdf;
     if (!want_diffuse && !want_glossy) return out;
     const glm::vec3 ng = s.ng_facing();
@@ -120,7 +120,7 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
 }
 
 glm::vec3 Integrator::caustic_irradiance(const Surface& s) const {
-    if (!m_plan.caustic || !m_maps.has_caustic()) return glm::vec3(0.0f);
+    if (!m_plan[Layer::caustic] || !m_maps.has_caustic()) return glm::vec3(0.0f);
     const EstimateQuery q{s.p, s.ng_facing(), std::size_t(m_settings.caustic_k), m_caustic_radius,
                           EstimateFilter::cone};
     return estimate_irradiance(*m_maps.caustic_tree, m_maps.caustic, q);
@@ -160,7 +160,7 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const
 }
 
 glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) const {
-    if (!m_plan.indirect || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
+    if (!m_plan[Layer::indirect] || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
     // Irradiance (view-independent, so h10's world-space cache can hold it):
     // cosine-distributed rays, E = pi mean(L). The diffuse lobe's albedo at the
     // shading point turns it into radiance.
@@ -233,7 +233,7 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
     const float q = survive(depth, beta_in, rng);
     if (!(q > 0.0f)) return glm::vec3(0.0f);
     const Hit hit = m_scene.bvh->intersect(ray);
-    if (!hit.valid()) return m_plan.emitted ? environment_radiance(m_scene, ray.dir) : glm::vec3(0.0f); // h9b
+    if (!hit.valid()) return m_plan[Layer::emitted] ? environment_radiance(m_scene, ray.dir) : glm::vec3(0.0f); // h9b
     const Surface s = make_surface(m_scene, ray, hit);
     const glm::vec3 tr = medium_transmittance(s, hit.t);
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
@@ -241,7 +241,7 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
     const Direct direct = direct_light(s, bsdf, depth == 0 ? m_settings.area_samples : 1, 1, rng);
     glm::vec3 l = emitted(s, ray, hit, origin);
     if (bsdf.has_diffuse()) l += direct.diffuse + diffuse_radiance(s, bsdf, depth, rng);
-    if (m_plan.specular) l += specular_radiance(s, bsdf, depth, beta, rng, 1, direct.glossy);
+    if (m_plan[Layer::specular]) l += specular_radiance(s, bsdf, depth, beta, rng, 1, direct.glossy);
     return tr * l / q;
 }
 
@@ -257,40 +257,40 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
         ScopedClock t(clock, ComponentClock::camera);
         hit = m_scene.bvh->intersect(ray);
         if (!hit.valid()) {
-            if (m_plan.emitted) out.emitted = environment_radiance(m_scene, ray.dir); // h9b: the environment seen
+            if (m_plan[Layer::emitted]) out[Layer::emitted] = environment_radiance(m_scene, ray.dir); // h9b: the environment seen
             return out;
         }
         hit_surface = make_surface(m_scene, ray, hit);
     }
     const Surface& s = *hit_surface;
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
-    out.emitted = emitted(s, ray, hit, {});
+    out[Layer::emitted] = emitted(s, ray, hit, {});
     Direct direct;
     {
-        ScopedClock t(clock, ComponentClock::direct);
+        ScopedClock t(clock, ComponentClock::slot(Layer::direct));
         direct = direct_light(s, bsdf, m_settings.area_samples, m_settings.glossy_samples, rng);
-        out.direct = direct.diffuse;
+        out[Layer::direct] = direct.diffuse;
     }
     if (bsdf.has_diffuse()) {
-        if (m_plan.caustic) {
-            ScopedClock t(clock, ComponentClock::caustic);
-            out.caustic = bsdf.albedo().d * (1.0f / kPi) * cached_caustic_irradiance(s); // h10 cache
+        if (m_plan[Layer::caustic]) {
+            ScopedClock t(clock, ComponentClock::slot(Layer::caustic));
+            out[Layer::caustic] = bsdf.albedo().d * (1.0f / kPi) * cached_caustic_irradiance(s); // h10 cache
         }
-        if (m_plan.indirect) {
-            ScopedClock t(clock, ComponentClock::indirect);
-            out.indirect = bsdf.albedo().d * (1.0f / kPi) *
+        if (m_plan[Layer::indirect]) {
+            ScopedClock t(clock, ComponentClock::slot(Layer::indirect));
+            out[Layer::indirect] = bsdf.albedo().d * (1.0f / kPi) *
                            cached_gather_irradiance(s, m_settings.gather_rays, rng); // h10 cache
         }
     }
-    if (m_plan.specular) {
-        ScopedClock t(clock, ComponentClock::specular);
-        out.specular =
+    if (m_plan[Layer::specular]) {
+        ScopedClock t(clock, ComponentClock::slot(Layer::specular));
+        out[Layer::specular] =
             specular_radiance(s, bsdf, 0, glm::vec3(1.0f), rng, m_settings.glossy_samples, direct.glossy);
     }
-    if (m_plan.photons) {
-        ScopedClock t(clock, ComponentClock::photons);
+    if (m_plan[Layer::photons]) {
+        ScopedClock t(clock, ComponentClock::slot(Layer::photons));
         Rng view_rng = rng;
-        out.photons = photons_view(s, hit, ray, view_rng);
+        out[Layer::photons] = photons_view(s, hit, ray, view_rng);
     }
     return out;
 }

@@ -10,6 +10,7 @@
 #include "../scene/scene_data.hpp"
 #include "../shading/gltf_bsdf.hpp"
 #include "../shading/surface.hpp"
+#include <photonmap/layers.hpp>
 #include <photonmap/settings.hpp>
 
 #include <glm/vec3.hpp>
@@ -19,11 +20,15 @@
 
 namespace pm::detail {
 
-// Per-thread CPU seconds spent in each component, for the phase breakdown.
-// Sampled: only samples the renderer marks `active` (1 in kClockEvery) read
-// the clock, since a clock read per component per sample cost ~3-5 % of a frame.
+// Per-thread CPU seconds spent in each component, for the phase breakdown:
+// a slot per layer (those with a LayerInfo::timing are timed) and one for the
+// camera rays. Sampled: only samples the renderer marks `active` (1 in
+// kClockEvery) read the clock, since a clock read per component per sample
+// cost ~3-5 % of a frame.
 struct ComponentClock {
-    enum Slot { camera, direct, specular, caustic, indirect, photons, count };
+    static constexpr std::size_t camera = kLayerCount; // the slot after the layers'
+    static constexpr std::size_t count = kLayerCount + 1;
+    static constexpr std::size_t slot(Layer l) { return std::size_t(l); }
     static constexpr int kClockEvery = 16;
     std::array<double, count> seconds{};
     bool active = true;
@@ -36,19 +41,20 @@ struct IntegratorOptions {
     GlossyStrategy glossy = GlossyStrategy::mis;
 };
 
+// One camera sample's radiance per layer; the `combined` slot stays zero (the
+// renderer sums the in_combined layers).
 struct LayerSample {
-    glm::vec3 emitted{0.0f}, direct{0.0f}, specular{0.0f}, caustic{0.0f}, indirect{0.0f}, photons{0.0f};
+    std::array<glm::vec3, kLayerCount> value{};
+    glm::vec3& operator[](Layer l) { return value[std::size_t(l)]; }
+    const glm::vec3& operator[](Layer l) const { return value[std::size_t(l)]; }
 };
 
-// What the render plan runs; anything false costs nothing.
+// What the render plan runs; a layer not planned costs nothing.
 struct RenderPlan {
-    bool direct = false;
-    bool specular = false;
-    bool caustic = false;
-    bool indirect = false;
-    bool photons = false;
-    bool emitted = false;
+    std::array<bool, kLayerCount> layers{};
     bool record_caches = false; // h10 cache: read/fill the maps' world-space caches (src/cache/)
+    bool operator[](Layer l) const { return layers[std::size_t(l)]; }
+    void plan(Layer l, bool on = true) { layers[std::size_t(l)] = on; }
 };
 
 // How a ray was sampled, for MIS weights on the emitters it hits.

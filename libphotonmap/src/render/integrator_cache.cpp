@@ -21,7 +21,7 @@ glm::vec3 Integrator::gather_record(std::uint32_t index) const {
 }
 
 glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, Rng& rng) const {
-    if (m_plan.record_caches && m_maps.gather_cache && m_plan.indirect) {
+    if (m_plan.record_caches && m_maps.gather_cache && m_plan[Layer::indirect]) {
         const auto v = m_maps.gather_cache->lookup(s.p, s.ng_facing(),
                                                    [this](std::uint32_t i) { return gather_record(i); });
         if (v) return *v;
@@ -30,7 +30,7 @@ glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, Rng& 
 }
 
 glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {
-    const bool usable = m_plan.record_caches && m_maps.caustic_cache && m_plan.caustic &&
+    const bool usable = m_plan.record_caches && m_maps.caustic_cache && m_plan[Layer::caustic] &&
                         m_settings.caustic_k == m_maps.caustic_cache_k &&
                         m_settings.caustic_radius == m_maps.caustic_cache_radius;
     if (!usable) return caustic_irradiance(s);

@@ -27,14 +27,20 @@ constexpr int kTile = 16;
 detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps, const RenderOptions& options) {
     const Effects& fx = scene.effects();
     const auto& md = maps.data();
+    auto has = [&](LayerSource source) {
+        switch (source) {
+        case LayerSource::always: return true;
+        case LayerSource::lights: return !scene.lights().empty() && fx.light_reaches_scene.enabled;
+        case LayerSource::specular: return fx.specular.enabled;
+        case LayerSource::caustic_map: return md.has_caustic();
+        case LayerSource::global_map: return md.has_global();
+        case LayerSource::emission: return fx.emission.enabled || fx.environment.enabled; // an environment is seen where rays escape
+        }
+        return false;
+    };
     detail::RenderPlan p;
-    p.direct = !scene.lights().empty() && fx.light_reaches_scene.enabled;
-    p.specular = fx.specular.enabled;
-    p.caustic = md.has_caustic();
-    p.indirect = md.has_global();
-    p.photons = md.has_global() && options.photons_view;
+    for (const LayerInfo& l : kLayers) p.plan(l.id, has(l.source) && (!l.on_request || options.photons_view));
     p.record_caches = options.record_caches;
-    p.emitted = fx.emission.enabled || fx.environment.enabled; // an environment is seen where rays escape
     return p;
 }
 
@@ -49,20 +55,20 @@ PixelRegion checked_region(const RenderSettings& settings, const RenderOptions& 
     return r;
 }
 
-bool layer_planned(const detail::RenderPlan& plan, Layer l) {
-    switch (l) {
-    case Layer::combined: return true;
-    case Layer::direct: return plan.direct;
-    case Layer::specular: return plan.specular;
-    case Layer::caustic: return plan.caustic;
-    case Layer::indirect: return plan.indirect;
-    case Layer::emitted: return plan.emitted;
-    case Layer::photons: return plan.photons;
-    }
-    return false;
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+glm::vec3 combined(const detail::LayerSample& ls) {
+    glm::vec3 sum(0.0f);
+    for (const LayerInfo& l : kLayers)
+        if (l.in_combined) sum += ls[l.id];
+    return sum;
 }
 
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool all_finite(const detail::LayerSample& ls) {
+    for (const glm::vec3& v : ls.value)
+        if (!finite(v)) return false;
+    return true;
+}
 
 } // namespace
 
@@ -87,7 +93,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     frame.camera = camera;
     frame.settings = settings;
     for (Layer l : kAllLayers)
-        if (layer_planned(plan, l)) frame.layers[std::size_t(l)].emplace(rw, rh);
+        if (plan[l]) frame.layers[std::size_t(l)].emplace(rw, rh);
 
     // Adaptive sampling runs a second pass over the pixels the first flagged;
     // its decision reads the first pass one pixel around each pixel, so the
@@ -122,20 +128,15 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             clock.active = index % detail::ComponentClock::kClockEvery == 0; // sampled timers
             const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
             ++ps.taken;
-            const glm::vec3 sum = ls.emitted + ls.direct + ls.specular + ls.caustic + ls.indirect;
+            const glm::vec3 sum = combined(ls);
             // Last line of defence: a non-finite sample is dropped and counted, never
             // written; the pixel is the mean of its finite samples.
-            if (!finite(sum) || !finite(ls.photons)) {
+            if (!finite(sum) || !all_finite(ls)) {
                 ++non_finite;
                 continue;
             }
             ++ps.finite;
-            ps.sum.emitted += ls.emitted;
-            ps.sum.direct += ls.direct;
-            ps.sum.specular += ls.specular;
-            ps.sum.caustic += ls.caustic;
-            ps.sum.indirect += ls.indirect;
-            ps.sum.photons += ls.photons;
+            for (std::size_t l = 0; l < kLayerCount; ++l) ps.sum.value[l] += ls.value[l];
             const double v = (double(sum.x) + sum.y + sum.z) / 3.0, d = v - ps.mean;
             ps.mean += d / double(ps.taken);
             ps.m2 += d * (v - ps.mean);
@@ -155,14 +156,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             img->rgb[o + 1] = v.y * inv;
             img->rgb[o + 2] = v.z * inv;
         };
-        const detail::LayerSample& a = ps.sum;
-        put(Layer::combined, a.emitted + a.direct + a.specular + a.caustic + a.indirect);
-        put(Layer::direct, a.direct);
-        put(Layer::specular, a.specular);
-        put(Layer::caustic, a.caustic);
-        put(Layer::indirect, a.indirect);
-        put(Layer::emitted, a.emitted);
-        put(Layer::photons, a.photons);
+        for (Layer l : kAllLayers) put(l, l == Layer::combined ? combined(ps.sum) : ps.sum[l]);
     };
     // First pass: spp samples everywhere; the mean and its standard error
     // are kept for the second pass's decision (a function of the first pass
@@ -232,12 +226,8 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                 if (!img) return glm::vec3(0.0f);
                 return glm::vec3(img->rgb[o], img->rgb[o + 1], img->rgb[o + 2]) * float(spp);
             };
-            ps.sum.direct = get(Layer::direct);
-            ps.sum.specular = get(Layer::specular);
-            ps.sum.caustic = get(Layer::caustic);
-            ps.sum.indirect = get(Layer::indirect);
-            ps.sum.emitted = get(Layer::emitted);
-            ps.sum.photons = get(Layer::photons);
+            for (Layer l : kAllLayers)
+                if (l != Layer::combined) ps.sum[l] = get(l);
             sample_pixel(x, y, spp, max_spp - spp, ps, clocks.local());
             samples.local() += std::uint64_t(max_spp - spp);
             put_pixel(x, y, ps);
@@ -249,13 +239,17 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     detail::ComponentClock total;
     for (const auto& c : clocks)
-        for (int i = 0; i < detail::ComponentClock::count; ++i) total.seconds[i] += c.seconds[i];
+        for (std::size_t i = 0; i < detail::ComponentClock::count; ++i) total.seconds[i] += c.seconds[i];
     double cpu = 0.0;
     for (double s : total.seconds) cpu += s;
-    const char* names[] = {"render: camera rays", "render: direct", "render: specular", "render: caustic",
-                           "render: indirect", "render: photons view"};
-    for (int i = 0; i < detail::ComponentClock::count; ++i)
-        if (total.seconds[i] > 0.0) frame.timings.push_back({names[i], cpu > 0.0 ? wall * total.seconds[i] / cpu : 0.0});
+    auto share = [&](std::size_t slot) { return cpu > 0.0 ? wall * total.seconds[slot] / cpu : 0.0; };
+    if (total.seconds[detail::ComponentClock::camera] > 0.0)
+        frame.timings.push_back({"render: camera rays", share(detail::ComponentClock::camera)});
+    for (const LayerInfo& l : kLayers) {
+        const std::size_t slot = detail::ComponentClock::slot(l.id);
+        if (!l.timing.empty() && total.seconds[slot] > 0.0)
+            frame.timings.push_back({"render: " + std::string(l.timing), share(slot)});
+    }
     frame.timings.push_back({"render total", wall});
     std::uint64_t taken = 0;
     for (std::uint64_t n : samples) taken += n;
@@ -276,7 +270,7 @@ std::vector<Layer> planned_layers(const Scene& scene, const PhotonMaps& maps, co
     const detail::RenderPlan plan = make_plan(scene, maps, options);
     std::vector<Layer> out;
     for (Layer l : kAllLayers)
-        if (layer_planned(plan, l)) out.push_back(l);
+        if (plan[l]) out.push_back(l);
     return out;
 }
 
