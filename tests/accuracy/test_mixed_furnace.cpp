@@ -55,7 +55,7 @@ glm::dvec3 centre_radiance(float roughness) {
         {{"pbrMetallicRoughness", {{"baseColorFactor", {kColor.x, kColor.y, kColor.z, 1.0}},
                                    {"metallicFactor", kMetallic}, {"roughnessFactor", roughness}}},
          {"emissiveFactor", {1.0, 1.0, 1.0}},
-         {"doubleSided", true}, // GltfBuilder::sphere(inward) winds its fronts outwards
+         {"doubleSided", true}, // only the inside is seen; the wall emits on both sides
          {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", kLe}}},
                          {"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
     // Fine tessellation: the interpolated normals are radial to ~1e-4, so view

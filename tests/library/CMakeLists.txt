@@ -19,6 +19,7 @@ add_executable(library_tests
   test_sampling.cpp
   test_settings_io.cpp
   test_textures.cpp
+  test_winding.cpp
   test_tonemap.cpp
   test_errors.cpp
 )

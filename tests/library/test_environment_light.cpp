@@ -28,7 +28,10 @@ pm::LoadOptions options_with(std::optional<pm::Environment> env, bool default_li
 
 std::shared_ptr<const pm::Scene> sphere_scene(const pm::LoadOptions& o) {
     pm::test::GltfBuilder b;
-    b.sphere({0, 0, 0}, 1.0f, b.diffuse(glm::vec3(kAlbedo)), 64);
+    // Finely tessellated: a shading normal tilted from its facet loses the sliver
+    // of its hemisphere below the facet (blocked by the sphere itself), which at
+    // 64 segments cost one sample of 17 at a silhouette pixel.
+    b.sphere({0, 0, 0}, 1.0f, b.diffuse(glm::vec3(kAlbedo)), 256);
     b.camera({0, 0, 3.5f}, pm::test::look_rotation({0, 0, -1}), 0.75f);
     return b.load(o);
 }

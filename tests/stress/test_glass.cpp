@@ -264,14 +264,18 @@ TEST(Glass, PhotonsTrappedByTotalInternalReflectionStopAtMaxDepth) {
         SCOPED_TRACE("max_depth " + std::to_string(max_depth));
         const pm::stress::Stopwatch clock;
         pm::PhotonSettings ps;
-        ps.global_photons = 20'000;
-        ps.caustic_photons = 20'000;
+        // 5k photons: since the loader turns the builder's sphere the way its
+        // normals face (it was wound inside out, so the glass was never entered
+        // from outside), the trapped ones really run to max_depth = 1000.
+        constexpr std::uint64_t kPhotons = 5'000;
+        ps.global_photons = kPhotons;
+        ps.caustic_photons = kPhotons;
         ps.max_depth = max_depth;
         const auto maps = pm::PhotonMaps::build(*scene, ps);
         ASSERT_TRUE(pm::stress::photons_ok(*maps));
         const double phi = 4.0 * M_PI * 10.0;
-        EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 20'000.0) * (1.0f + 1e-5f));
-        EXPECT_LE(pm::stress::max_photon_power(maps->data().caustic), float(phi / 20'000.0) * (1.0f + 1e-5f));
+        EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / double(kPhotons)) * (1.0f + 1e-5f));
+        EXPECT_LE(pm::stress::max_photon_power(maps->data().caustic), float(phi / double(kPhotons)) * (1.0f + 1e-5f));
         // Stored power is at most what a closed box of albedo 0.5 can hold.
         EXPECT_LT(pm::stress::stored_power(maps->data().global).x, phi / (1.0 - 0.5) * 1.03);
         for (const auto& p : maps->data().global) ASSERT_GT(glm::length(p.position), 1.5f) << "stored inside the glass";

@@ -139,8 +139,11 @@ public:
         mesh(pos, idx, material);
     }
 
-    // UV sphere with smooth normals; `inward` flips winding and normals.
-    void sphere(glm::vec3 center, float radius, int material, int segments = 48, bool inward = false) {
+    // UV sphere with smooth normals, CCW seen from the side its normals face;
+    // `inward` flips winding and normals. `wound_against_normals` reverses every
+    // triangle but keeps the normals (an exporter's inside-out sphere).
+    void sphere(glm::vec3 center, float radius, int material, int segments = 48, bool inward = false,
+                bool wound_against_normals = false) {
         std::vector<glm::vec3> pos, nrm;
         std::vector<std::uint32_t> idx;
         const int rings = segments / 2;
@@ -155,8 +158,8 @@ public:
             for (int s = 0; s < segments; ++s) {
                 const auto a = std::uint32_t(r * (segments + 1) + s), b = a + 1,
                            c = std::uint32_t((r + 1) * (segments + 1) + s), d = c + 1;
-                if (inward) idx.insert(idx.end(), {a, b, c, b, d, c});
-                else idx.insert(idx.end(), {a, c, b, b, c, d});
+                if (inward != wound_against_normals) idx.insert(idx.end(), {a, c, b, b, c, d});
+                else idx.insert(idx.end(), {a, b, c, b, d, c});
             }
         mesh(pos, idx, material, nrm);
     }

@@ -291,7 +291,7 @@ private:
                 }
             }
             // Drop degenerate triangles: they have no normal and would only add NaNs.
-            std::size_t dropped = 0;
+            std::size_t dropped = 0, turned = 0;
             for (std::size_t t = 0; t + 2 < tris.size(); t += 3) {
                 std::uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
                 if (flip_winding) std::swap(b, c);
@@ -303,10 +303,27 @@ private:
                     ++dropped;
                     continue;
                 }
+                // A triangle wound against all its NORMALs (an inside-out sphere from a
+                // generator) is turned to face the way they do: otherwise make_surface
+                // finds every shading normal on the far side, shades it flat (faceted
+                // highlights) and takes its outside for the back. The normals are the
+                // explicit statement of which side is out; pbrt and Mitsuba orient by them too.
+                // Slivers (a pole's zero-width triangles) are left: their ng is rounding noise.
+                const float e2 = std::max({glm::dot(out.positions[b] - out.positions[a], out.positions[b] - out.positions[a]),
+                                           glm::dot(out.positions[c] - out.positions[a], out.positions[c] - out.positions[a]),
+                                           glm::dot(out.positions[c] - out.positions[b], out.positions[c] - out.positions[b])});
+                if (!out.normals.empty() && len2 > 1e-8f * e2 * e2 &&
+                    glm::dot(ng, out.normals[a] + out.normals[b] + out.normals[c]) < 0.0f) {
+                    std::swap(b, c);
+                    ++turned;
+                }
                 out.indices.insert(out.indices.end(), {a, b, c});
             }
             if (dropped > 0)
                 m_out.warnings.push_back(where + ": " + std::to_string(dropped) + " degenerate triangle(s) dropped");
+            if (turned > 0)
+                m_out.warnings.push_back(where + ": " + std::to_string(turned) +
+                                         " triangle(s) wound against their NORMALs turned to face the normals' way");
             if (out.indices.empty()) {
                 if (dropped > 0) throw SceneError(where + ": every triangle is degenerate (zero area)");
                 continue;
