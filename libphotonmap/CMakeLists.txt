@@ -52,6 +52,7 @@ add_library(photonmap SHARED
   src/render/environment_direct.cpp
   src/render/integrator.cpp
   src/render/integrator_cache.cpp
+  src/render/lookup_memo.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
   src/scene/environment_light.cpp

@@ -64,8 +64,10 @@ public:
     // Blended value at p for a surface facing n, filling missing records with
     // fill(index) -> glm::vec3 (which must depend only on the index and the
     // maps). nullopt when no record lies near enough facing the same way.
+    // `blend_radius`, when given, receives the radius the blend's weights fall to 0 at.
     template <class Fill>
-    std::optional<glm::vec3> lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill) const;
+    std::optional<glm::vec3> lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill,
+                                    float* blend_radius = nullptr) const;
 
     // The value of one record, filled with fill(index) when missing.
     template <class Fill>
@@ -101,7 +103,8 @@ glm::vec3 RecordCache::value(std::uint32_t index, Fill&& fill) const {
 }
 
 template <class Fill>
-std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill) const {
+std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill,
+                                             float* blend_radius) const {
     thread_local std::vector<Neighbor> found;
     const float max_r2 = m_lookup.max_radius * m_lookup.max_radius;
     const std::size_t k = std::min(m_lookup.k, kMaxK);
@@ -115,6 +118,7 @@ std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3
         for (const Neighbor& nb : found) r2 = std::max(r2, nb.distance2);
     }
     const float inv_r = 1.0f / std::sqrt(std::max(r2, 1e-30f));
+    if (blend_radius) *blend_radius = std::sqrt(r2);
     const float inv_cos = 1.0f / (m_lookup.full_cos - m_lookup.min_cos);
     glm::vec3 sum(0.0f);
     float wsum = 0.0f;

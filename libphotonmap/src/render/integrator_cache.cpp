@@ -4,6 +4,7 @@
 // and the maps alone, so frames never depend on which frames came before.
 #include "integrator.hpp"
 
+#include "lookup_memo.hpp"
 #include "../cache/map_caches.hpp"
 
 #include <cmath>
@@ -22,9 +23,15 @@ glm::vec3 Integrator::gather_record(std::uint32_t index) const {
 
 glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, Rng& rng) const {
     if (m_plan.record_caches && m_maps.gather_cache && m_plan[Layer::indirect]) {
-        const auto v = m_maps.gather_cache->lookup(s.p, s.ng_facing(),
-                                                   [this](std::uint32_t i) { return gather_record(i); });
-        if (v) return *v;
+        const RecordCache* cache = m_maps.gather_cache.get();
+        const glm::vec3 n = s.ng_facing();
+        if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this pixel asked nearby
+        float radius = 0.0f;
+        const auto v = cache->lookup(s.p, n, [this](std::uint32_t i) { return gather_record(i); }, &radius);
+        if (v) {
+            LookupMemo::keep(cache, s.p, n, radius, *v);
+            return *v;
+        }
     }
     return gather_irradiance(s, rays, rng);
 }
@@ -42,8 +49,15 @@ glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {
         at.front = true;
         return caustic_irradiance(at);
     };
+    const RecordCache* cache = m_maps.caustic_cache.get();
+    const glm::vec3 n = s.ng_facing();
+    if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this pixel asked nearby
+    float radius = 0.0f;
+    const auto v = cache->lookup(s.p, n, fill, &radius);
     // No record near: no caustic photon within the radius, so the estimate is 0 too.
-    return m_maps.caustic_cache->lookup(s.p, s.ng_facing(), fill).value_or(glm::vec3(0.0f));
+    if (!v) return glm::vec3(0.0f);
+    LookupMemo::keep(cache, s.p, n, radius, *v);
+    return *v;
 }
 
 } // namespace pm::detail

@@ -3,6 +3,7 @@
 #include "camera_rays.hpp"
 #include "aux_layers.hpp"
 #include "integrator.hpp"
+#include "lookup_memo.hpp"
 #include "../sampling/warps.hpp"
 #include "../core/progress_reporter.hpp"
 #include "../core/thread_arena.hpp"
@@ -121,6 +122,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     };
     auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
         const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+        const detail::LookupMemo::PixelScope memo; // record blends reused among these samples only
         for (int b = 0; b < count; ++b) {
             const std::uint64_t index = pixel * std::uint64_t(max_spp) + std::uint64_t(first + b);
             detail::Rng rng(settings.seed, detail::RngDomain::pixels, index);
