@@ -55,6 +55,7 @@ add_library(photonmap SHARED
   src/render/lookup_memo.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
+  src/scene/medium_probe.cpp
   src/scene/environment_light.cpp
   src/scene/environment_map.cpp
   src/shading/ggx_albedo.cpp

@@ -51,6 +51,7 @@ void print_effects(const Effects& fx) {
     line("glossy", fx.glossy);
     line("emission", fx.emission);
     line("environment", fx.environment);
+    line("media", fx.media);
 }
 
 } // namespace pm::cli

@@ -43,6 +43,7 @@ nlohmann::json summarize(const pm::Scene& scene) {
           {"glossy", decision(fx.glossy)},
           {"emission", decision(fx.emission)},
           {"environment", decision(fx.environment)},
+          {"media", decision(fx.media)},
           {"lights",
            {{"point", fx.point_lights}, {"spot", fx.spot_lights}, {"directional", fx.directional_lights},
             {"area", fx.area_lights}, {"environment", fx.environment_light}}}}},

@@ -25,6 +25,7 @@ struct Effects {
     EffectDecision specular;             // any mirror/glossy/dielectric surface (I2)
     EffectDecision emission;             // emissive geometry (area-light sampling)
     EffectDecision environment;          // an environment light: sampled, and seen where rays escape
+    EffectDecision media;                // an absorbing volume (KHR_materials_volume): paths track their medium
 };
 
 } // namespace pm

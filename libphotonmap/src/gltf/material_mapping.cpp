@@ -4,6 +4,7 @@
 
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
+#include <glm/vector_relational.hpp>
 #include <algorithm>
 #include <cmath>
 
@@ -61,10 +62,18 @@ Material map_gltf_material(const GltfMaterialInput& in, const std::string& where
     m.specular_color = spec_color;
     m.double_sided = in.double_sided;
 
+    // thicknessFactor > 0 only says "this mesh is a solid": the ray tracer measures the real thickness
+    // along every segment, so the factor's value (and thicknessTexture) are a rasteriser's stand-in, unused.
     m.thin_walled = !(in.has_volume && in.thickness > 0.0f);
-    if (!m.thin_walled && std::isfinite(in.attenuation_distance) && in.attenuation_distance > 0.0f) {
+    const bool absorbs = std::isfinite(in.attenuation_distance) && in.attenuation_distance > 0.0f &&
+                         glm::any(glm::lessThan(in.attenuation_color, glm::vec3(1.0f)));
+    if (absorbs && m.thin_walled && in.has_volume)
+        warnings.push_back(where + ": attenuation ignored (thicknessFactor 0 makes the material thin-walled)");
+    if (absorbs && !m.thin_walled) {
+        // attenuationColor 0 would be an infinite coefficient: 1e-6 keeps it finite (exp(-13.8 d / D)),
+        // and the cap keeps sigma * t finite-or-+inf, never NaN, for tiny attenuationDistance.
         const glm::vec3 ac = glm::clamp(in.attenuation_color, glm::vec3(1e-6f), glm::vec3(1.0f));
-        m.sigma_a = -glm::log(ac) / in.attenuation_distance;
+        m.sigma_a = glm::min(-glm::log(ac) / in.attenuation_distance, glm::vec3(1e30f));
     }
     const float strength = clamp_warn(in.emissive_strength, 0.0f, 1e9f, where + ": emissiveStrength", warnings);
     m.emission = clamp_warn(in.emissive, 0.0f, 1.0f, where + ": emissiveFactor", warnings) * strength;

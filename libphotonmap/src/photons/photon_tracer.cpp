@@ -3,6 +3,7 @@
 #include "../core/progress_reporter.hpp"
 #include "../geometry/ray_offset.hpp"
 #include "../scene/light_sampling.hpp"
+#include "../scene/medium_probe.hpp"
 #include "../shading/scatter.hpp"
 
 #include <oneapi/tbb/parallel_for.h>
@@ -17,14 +18,16 @@ namespace {
 
 constexpr std::uint64_t kBlock = 4096; // fixed, so results never depend on scheduling
 
-void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power, int max_depth,
-               const BsdfOptions& options, Rng& rng, std::vector<Photon>& out) {
+// `medium`: what the photon starts in; empty (and never changed) when the scene has no absorbing volume.
+void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power, MediumStack medium,
+               int max_depth, const BsdfOptions& options, Rng& rng, std::vector<Photon>& out) {
+    const bool media = scene.effects.media.enabled;
     int specular_events = 0;
     for (int depth = 0; depth < max_depth; ++depth) {
         const Hit hit = scene.bvh->intersect(ray);
         if (!hit.valid()) return;
         const Surface surf = make_surface(scene, ray, hit);
-        power *= medium_transmittance(surf, hit.t);
+        power *= medium.transmittance(hit.t);
         const GltfBsdf bsdf(surf, ray.dir, options);
 
         // Storage rules: surfaces with a diffuse lobe only; the caustic map only L S+ D.
@@ -39,6 +42,7 @@ void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power
         const BsdfSample smp = sample_event(bsdf, choice.event, {rng.uniform(), rng.uniform()}, rng.uniform());
         if (!smp.ok) return;
         if (choice.event != Event::diffuse) ++specular_events;
+        if (media && choice.event == Event::transmit) medium = medium.crossed(surf);
         power *= smp.weight / choice.probability;
         if (!(max_component(power) > 0.0f) || !std::isfinite(power.x + power.y + power.z)) return;
         ray = Ray{spawn_origin(surf.p, surf.ng, smp.wi), smp.wi};
@@ -88,6 +92,9 @@ std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::
     ProgressReporter reporter(progress, cancel,
                               pass == PhotonPass::global ? "global photons" : "caustic photons", total);
     const RngDomain domain = pass == PhotonPass::global ? RngDomain::global_photons : RngDomain::caustic_photons;
+    std::vector<MediumStack> start_media(scene.lights.size());
+    if (scene.effects.media.enabled)
+        for (std::size_t i = 0; i < scene.lights.size(); ++i) start_media[i] = light_media(scene, i);
 
     oneapi::tbb::parallel_for(std::uint64_t(0), blocks, [&](std::uint64_t b) {
         reporter.check_cancel();
@@ -100,7 +107,7 @@ std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::
             Rng rng(seed, domain, i);
             const EmittedRay e = sample_emission(scene, light, rng);
             const glm::vec3 power = scene.lights[light].power * e.power_scale / float(per_light[light]);
-            trace_one(scene, pass, Ray{e.origin, e.dir}, power, max_depth, options, rng, out);
+            trace_one(scene, pass, Ray{e.origin, e.dir}, power, start_media[light], max_depth, options, rng, out);
         }
         reporter.advance(end - begin);
     });

@@ -6,11 +6,13 @@
 #include "../geometry/ray_offset.hpp"
 #include "../photons/radiance_estimate.hpp"
 #include "../scene/light_sampling.hpp"
+#include "../scene/medium_probe.hpp"
 #include "../shading/fresnel.hpp"
 #include "../shading/scatter.hpp"
 #include "../sampling/warps.hpp"
 
 #include <glm/geometric.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -55,7 +57,9 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
                        const RenderPlan& plan, const IntegratorOptions& options)
     : m_scene(scene), m_maps(maps), m_settings(settings), m_plan(plan), m_options(options),
       m_caustic_radius(float(settings.caustic_radius) * std::max(scene.bounds.diagonal(), 1e-30f)),
-      m_light_of_mesh(scene.meshes.size(), -1) {
+      m_light_of_mesh(scene.meshes.size(), -1), m_media(scene.effects.media.enabled) {
+    static std::atomic<std::uint64_t> next_id{1};
+    m_id = next_id.fetch_add(1, std::memory_order_relaxed);
     m_bsdf.multiple_scattering = maps.settings.energy_compensation;
     for (std::size_t i = 0; i < scene.lights.size(); ++i)
         if (scene.lights[i].type == LightType::area) m_light_of_mesh[scene.lights[i].mesh] = int(i);
@@ -78,7 +82,7 @@ glm::vec3 Integrator::emitted(const Surface& s, const Ray& ray, const Hit& hit, 
 }
 
 Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples,
-                                            int glossy_samples, Rng& rng) const {
+                                            int glossy_samples, const MediumStack& medium, Rng& rng) const {
     Direct out;
     if (!m_plan[Layer::direct]) return out;
     const bool want_diffuse = bsdf.has_diffuse();
@@ -92,7 +96,10 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
         const int n = area ? area_samples : 1;
         if (m_scene.lights[li].type == LightType::environment) { // h9b: environment_direct.hpp (MIS)
             // The diffuse lobe as its albedo / pi; glossy lobes meet the environment by BSDF sampling only.
-            if (want_diffuse) out.diffuse += bsdf.albedo().d * (1.0f / kPi) * environment_irradiance(m_scene, li, s, area_samples, rng);
+            // Inside an absorbing medium nothing reaches infinity (an unoccluded ray means an open volume).
+            if (want_diffuse)
+                out.diffuse += bsdf.albedo().d * (1.0f / kPi) * medium.transmittance(INFINITY) *
+                               environment_irradiance(m_scene, li, s, area_samples, rng);
             continue;
         }
         Direct sum;
@@ -110,8 +117,11 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
             if (!light_visible(m_scene, s.p, origin, ds)) continue;
             if (ds.pdf > 0.0f && any_positive(fg) && m_options.glossy == GlossyStrategy::mis)
                 fg *= power_heuristic(float(n), ds.pdf, float(glossy_samples), bsdf.pdf_glossy(ds.wi));
-            sum.diffuse += fd * ds.irradiance;
-            sum.glossy += fg * ds.irradiance;
+            // Shadow rays stop at transmissive surfaces (light through glass is the caustic map's), so an
+            // unoccluded one ran entirely in this vertex's medium.
+            const glm::vec3 e = ds.irradiance * medium.transmittance(ds.distance);
+            sum.diffuse += fd * e;
+            sum.glossy += fg * e;
         }
         out.diffuse += sum.diffuse / float(n);
         out.glossy += sum.glossy / float(n);
@@ -126,16 +136,16 @@ glm::vec3 Integrator::caustic_irradiance(const Surface& s) const {
     return estimate_irradiance(*m_maps.caustic_tree, m_maps.caustic, q);
 }
 
-glm::vec3 Integrator::follow_gather(Ray ray, Rng& rng) const {
+glm::vec3 Integrator::follow_gather(Ray ray, MediumStack medium, Rng& rng) const {
     const Hit hit = m_scene.bvh->intersect(ray);
     if (!hit.valid()) return glm::vec3(0.0f);
-    return follow_gather(ray, hit, make_surface(m_scene, ray, hit), rng);
+    return follow_gather(ray, hit, make_surface(m_scene, ray, hit), medium, rng);
 }
 
-glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const {
+glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, MediumStack medium, Rng& rng) const {
     glm::vec3 beta(1.0f);
     for (int bounce = 0; bounce < kGatherCap; ++bounce) {
-        beta *= medium_transmittance(s, hit.t);
+        beta *= medium.transmittance(hit.t);
         const GltfBsdf bsdf(s, ray.dir, m_bsdf);
         // The photon tracer's roulette over d / s / t (without absorption: it only adds noise here).
         const EventChoice ch = choose_event(bsdf.albedo(), beta, rng.uniform(), false);
@@ -151,6 +161,7 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const
         const float q = survive(bounce, beta, rng);
         if (!(q > 0.0f)) return glm::vec3(0.0f);
         beta /= q;
+        if (m_media && ch.event == Event::transmit) medium = medium.crossed(s);
         ray = spawn(s, smp.wi);
         hit = m_scene.bvh->intersect(ray);
         if (!hit.valid()) return glm::vec3(0.0f);
@@ -159,7 +170,7 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const
     return glm::vec3(0.0f);
 }
 
-glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) const {
+glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const {
     if (!m_plan[Layer::indirect] || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
     // Irradiance (view-independent, so h10's world-space cache can hold it):
     // cosine-distributed rays, E = pi mean(L). The diffuse lobe's albedo at the
@@ -173,19 +184,21 @@ glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, Rng& rng) co
         glm::vec3 dir = frame.to_world(square_to_cosine_hemisphere(u));
         // Keep it above the geometric surface, where the shading normal tilts away.
         if (glm::dot(dir, ng) <= 0.0f) dir = reflect(dir, ng);
-        sum += follow_gather(spawn(s, glm::normalize(dir)), rng);
+        sum += follow_gather(spawn(s, glm::normalize(dir)), medium, rng);
     }
     return sum * (kPi / float(rays));
 }
 
-glm::vec3 Integrator::diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, Rng& rng) const {
+glm::vec3 Integrator::diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const MediumStack& medium,
+                                       Rng& rng) const {
     const int rays = depth <= kBranchDepth ? m_settings.gather_rays : std::max(1, m_settings.gather_rays / 4);
-    const glm::vec3 e = cached_caustic_irradiance(s) + cached_gather_irradiance(s, rays, rng); // h10 caches
+    const glm::vec3 e = cached_caustic_irradiance(s) + cached_gather_irradiance(s, rays, medium, rng); // h10 caches
     return bsdf.albedo().d * (1.0f / kPi) * e;
 }
 
 glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const glm::vec3& beta,
-                                        Rng& rng, int glossy_samples, const glm::vec3& glossy_direct) const {
+                                        const MediumStack& medium, Rng& rng, int glossy_samples,
+                                        const glm::vec3& glossy_direct) const {
     if (depth >= m_settings.max_specular_depth) return glm::vec3(0.0f);
     const bool has_s = bsdf.has_specular(), has_t = bsdf.has_transmission();
     if (!has_s && !has_t) return glm::vec3(0.0f);
@@ -194,7 +207,7 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, 
         if (!bsdf.glossy()) {
             const BsdfSample smp = bsdf.sample_specular({0.5f, 0.5f});
             if (!smp.ok) return glm::vec3(0.0f);
-            return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, rng);
+            return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, medium, rng);
         }
         const int n = glossy_samples;
         const int area = depth == 0 ? m_settings.area_samples : 1;
@@ -205,14 +218,15 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, 
             if (!smp.ok) continue;
             RayOrigin o = origin;
             o.bsdf_pdf = smp.pdf;
-            sum += smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, o, rng);
+            sum += smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, o, medium, rng);
         }
         return sum / float(n);
     };
     auto transmitted = [&](const glm::vec3& b) {
         const BsdfSample smp = bsdf.sample_transmission();
         if (!smp.ok) return glm::vec3(0.0f);
-        return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, rng);
+        const MediumStack beyond = m_media ? medium.crossed(s) : medium;
+        return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, beyond, rng);
     };
 
     if (depth < kBranchDepth || !(has_s && has_t)) {
@@ -229,46 +243,66 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, 
 }
 
 glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_in, const RayOrigin& origin,
-                               Rng& rng) const {
+                               const MediumStack& medium, Rng& rng) const {
     const float q = survive(depth, beta_in, rng);
     if (!(q > 0.0f)) return glm::vec3(0.0f);
     const Hit hit = m_scene.bvh->intersect(ray);
-    if (!hit.valid()) return m_plan[Layer::emitted] ? environment_radiance(m_scene, ray.dir) : glm::vec3(0.0f); // h9b
+    if (!hit.valid()) // h9b: the environment, which nothing reaches from inside an absorbing medium
+        return m_plan[Layer::emitted] ? medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir) / q
+                                      : glm::vec3(0.0f);
     const Surface s = make_surface(m_scene, ray, hit);
-    const glm::vec3 tr = medium_transmittance(s, hit.t);
+    const glm::vec3 tr = medium.transmittance(hit.t);
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
     const glm::vec3 beta = beta_in * tr / q;
-    const Direct direct = direct_light(s, bsdf, depth == 0 ? m_settings.area_samples : 1, 1, rng);
+    const Direct direct = direct_light(s, bsdf, depth == 0 ? m_settings.area_samples : 1, 1, medium, rng);
     glm::vec3 l = emitted(s, ray, hit, origin);
-    if (bsdf.has_diffuse()) l += direct.diffuse + diffuse_radiance(s, bsdf, depth, rng);
-    if (m_plan[Layer::specular]) l += specular_radiance(s, bsdf, depth, beta, rng, 1, direct.glossy);
+    if (bsdf.has_diffuse()) l += direct.diffuse + diffuse_radiance(s, bsdf, depth, medium, rng);
+    if (m_plan[Layer::specular]) l += specular_radiance(s, bsdf, depth, beta, medium, rng, 1, direct.glossy);
     return tr * l / q;
 }
 
-glm::vec3 Integrator::photons_view(const Surface& s, const Hit& hit, const Ray& ray, Rng& rng) const {
-    return follow_gather(ray, hit, s, rng);
+glm::vec3 Integrator::photons_view(const Surface& s, const Hit& hit, const Ray& ray, const MediumStack& medium,
+                                   Rng& rng) const {
+    return follow_gather(ray, hit, s, medium, rng);
+}
+
+MediumStack Integrator::camera_media(const glm::vec3& origin) const {
+    if (!m_media) return {};
+    // A pinhole camera's rays share one origin: walk once per thread and frame, not per sample.
+    struct Memo {
+        std::uint64_t integrator = 0;
+        glm::vec3 origin{0.0f};
+        MediumStack media;
+    };
+    thread_local Memo memo;
+    if (memo.integrator != m_id || memo.origin != origin) memo = {m_id, origin, media_at(m_scene, origin)};
+    return memo.media;
 }
 
 LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) const {
     LayerSample out;
     std::optional<Surface> hit_surface;
     Hit hit;
+    MediumStack medium;
     {
         ScopedClock t(clock, ComponentClock::camera);
+        medium = camera_media(ray.origin); // a camera inside a glass volume sees through its medium
         hit = m_scene.bvh->intersect(ray);
         if (!hit.valid()) {
-            if (m_plan[Layer::emitted]) out[Layer::emitted] = environment_radiance(m_scene, ray.dir); // h9b: the environment seen
+            if (m_plan[Layer::emitted]) // h9b: the environment seen
+                out[Layer::emitted] = medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir);
             return out;
         }
         hit_surface = make_surface(m_scene, ray, hit);
     }
     const Surface& s = *hit_surface;
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
+    const glm::vec3 tr = medium.transmittance(hit.t); // the camera's own segment
     out[Layer::emitted] = emitted(s, ray, hit, {});
     Direct direct;
     {
         ScopedClock t(clock, ComponentClock::slot(Layer::direct));
-        direct = direct_light(s, bsdf, m_settings.area_samples, m_settings.glossy_samples, rng);
+        direct = direct_light(s, bsdf, m_settings.area_samples, m_settings.glossy_samples, medium, rng);
         out[Layer::direct] = direct.diffuse;
     }
     if (bsdf.has_diffuse()) {
@@ -279,19 +313,22 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
         if (m_plan[Layer::indirect]) {
             ScopedClock t(clock, ComponentClock::slot(Layer::indirect));
             out[Layer::indirect] = bsdf.albedo().d * (1.0f / kPi) *
-                           cached_gather_irradiance(s, m_settings.gather_rays, rng); // h10 cache
+                           cached_gather_irradiance(s, m_settings.gather_rays, medium, rng); // h10 cache
         }
     }
     if (m_plan[Layer::specular]) {
         ScopedClock t(clock, ComponentClock::slot(Layer::specular));
         out[Layer::specular] =
-            specular_radiance(s, bsdf, 0, glm::vec3(1.0f), rng, m_settings.glossy_samples, direct.glossy);
+            specular_radiance(s, bsdf, 0, tr, medium, rng, m_settings.glossy_samples, direct.glossy);
     }
     if (m_plan[Layer::photons]) {
         ScopedClock t(clock, ComponentClock::slot(Layer::photons));
         Rng view_rng = rng;
-        out[Layer::photons] = photons_view(s, hit, ray, view_rng);
+        out[Layer::photons] = photons_view(s, hit, ray, medium, view_rng); // follow_gather attenuates the camera segment
     }
+    if (!medium.empty())
+        for (const Layer l : {Layer::emitted, Layer::direct, Layer::specular, Layer::caustic, Layer::indirect})
+            out[l] *= tr;
     return out;
 }
 

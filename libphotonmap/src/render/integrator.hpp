@@ -9,6 +9,7 @@
 #include "../sampling/rng.hpp"
 #include "../scene/scene_data.hpp"
 #include "../shading/gltf_bsdf.hpp"
+#include "../shading/medium_stack.hpp"
 #include "../shading/surface.hpp"
 #include <photonmap/layers.hpp>
 #include <photonmap/settings.hpp>
@@ -72,38 +73,50 @@ public:
 
     LayerSample sample(const Ray& camera_ray, Rng& rng, ComponentClock& clock) const;
 
+    // The media the camera ray starts in (found once per origin and thread).
+    MediumStack camera_media(const glm::vec3& origin) const;
+
 private:
+    // Every ray below travels in `medium` (empty unless the scene has an
+    // absorbing volume): its segment to the next hit, its shadow rays and the
+    // gather rays it spawns are attenuated by Beer-Lambert there.
+
     // Full radiance along a ray (every component), for specular chains; beta is
     // the throughput so far (Russian roulette past kMinDepth).
-    glm::vec3 radiance(const Ray& ray, int depth, const glm::vec3& beta, const RayOrigin& origin, Rng& rng) const;
+    glm::vec3 radiance(const Ray& ray, int depth, const glm::vec3& beta, const RayOrigin& origin,
+                       const MediumStack& medium, Rng& rng) const;
     // Next-event estimation for every light: f |cos| E per lobe, the glossy part MIS-weighted.
     struct Direct {
         glm::vec3 diffuse{0.0f}, glossy{0.0f};
     };
     // glossy_samples: BSDF samples the glossy lobe takes at this vertex (for the MIS weight).
-    Direct direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples, int glossy_samples, Rng& rng) const;
+    Direct direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples, int glossy_samples,
+                        const MediumStack& medium, Rng& rng) const;
     glm::vec3 caustic_irradiance(const Surface& s) const;
     // Indirect diffuse irradiance: cosine-distributed final-gather rays.
-    glm::vec3 gather_irradiance(const Surface& s, int rays, Rng& rng) const;
+    glm::vec3 gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const;
     // Radiance a gather ray brings back: at each hit the d/s/t roulette of the
     // photon tracer picks the irradiance lookup (d) or a continuation (s, t).
-    glm::vec3 follow_gather(Ray ray, Rng& rng) const;
-    glm::vec3 follow_gather(Ray ray, Hit hit, Surface s, Rng& rng) const;
+    glm::vec3 follow_gather(Ray ray, MediumStack medium, Rng& rng) const;
+    glm::vec3 follow_gather(Ray ray, Hit hit, Surface s, MediumStack medium, Rng& rng) const;
     // The global map seen directly: follow_gather from the camera hit.
-    glm::vec3 photons_view(const Surface& s, const Hit& hit, const Ray& ray, Rng& rng) const;
+    glm::vec3 photons_view(const Surface& s, const Hit& hit, const Ray& ray, const MediumStack& medium,
+                           Rng& rng) const;
     // Diffuse reflected radiance at a surface from caustics + indirect (direct is the caller's).
-    glm::vec3 diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, Rng& rng) const;
+    glm::vec3 diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const MediumStack& medium,
+                               Rng& rng) const;
     // Radiance reflected and transmitted by the specular lobes (glossy NEE included).
     // glossy_direct: the MIS-weighted next-event estimate on the glossy lobe.
-    glm::vec3 specular_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const glm::vec3& beta, Rng& rng,
-                                int glossy_samples, const glm::vec3& glossy_direct) const;
+    glm::vec3 specular_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const glm::vec3& beta,
+                                const MediumStack& medium, Rng& rng, int glossy_samples,
+                                const glm::vec3& glossy_direct) const;
     // Emitted radiance towards the ray, MIS-weighted when a BSDF sample found it.
     glm::vec3 emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const;
 
     // h10 cache (integrator_cache.cpp): I3 and I4 through the maps' world-space
     // record caches when the plan allows, else the per-sample estimates above.
     glm::vec3 cached_caustic_irradiance(const Surface& s) const;
-    glm::vec3 cached_gather_irradiance(const Surface& s, int rays, Rng& rng) const;
+    glm::vec3 cached_gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const;
     glm::vec3 gather_record(std::uint32_t index) const;
 
     const SceneData& m_scene;
@@ -114,6 +127,8 @@ private:
     BsdfOptions m_bsdf;
     float m_caustic_radius;
     std::vector<int> m_light_of_mesh; // area light index per mesh, -1 for none
+    bool m_media = false;             // the scene has an absorbing volume: paths track their medium
+    std::uint64_t m_id = 0;           // unique per integrator: keys the per-thread camera_media memo
 };
 
 } // namespace pm::detail

@@ -6,6 +6,8 @@
 
 #include "lookup_memo.hpp"
 #include "../cache/map_caches.hpp"
+#include "../geometry/ray_offset.hpp"
+#include "../scene/medium_probe.hpp"
 
 #include <cmath>
 
@@ -18,10 +20,13 @@ glm::vec3 Integrator::gather_record(std::uint32_t index) const {
     s.ng = s.ns = ph.normal;
     s.front = true;
     Rng rng(m_maps.settings.seed, RngDomain::gather_records, index);
-    return gather_irradiance(s, kGatherRecordRays, rng);
+    // A record knows only its point: its medium (a diffuse object inside glass) is found by a walk.
+    const MediumStack medium = m_media ? media_at(m_scene, offset_ray_origin(s.p, s.ng)) : MediumStack{};
+    return gather_irradiance(s, kGatherRecordRays, medium, rng);
 }
 
-glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, Rng& rng) const {
+glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, const MediumStack& medium,
+                                                Rng& rng) const {
     if (m_plan.record_caches && m_maps.gather_cache && m_plan[Layer::indirect]) {
         const RecordCache* cache = m_maps.gather_cache.get();
         const glm::vec3 n = s.ng_facing();
@@ -33,7 +38,7 @@ glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, Rng& 
             return *v;
         }
     }
-    return gather_irradiance(s, rays, rng);
+    return gather_irradiance(s, rays, medium, rng);
 }
 
 glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {

@@ -2,6 +2,7 @@
 
 #include "light_sampling.hpp"
 #include "../geometry/ray_offset.hpp"
+#include "../shading/medium_stack.hpp"
 #include "../shading/surface.hpp"
 
 #include <glm/geometric.hpp>
@@ -86,13 +87,15 @@ Effects analyse_effects(const SceneData& scene) {
         fx.area_lights |= l.type == LightType::area;
         fx.environment_light |= l.type == LightType::environment;
     }
-    bool any_diffuse = false, any_specular = false, any_glossy = false, any_transmissive = false;
+    bool any_diffuse = false, any_specular = false, any_glossy = false, any_transmissive = false, any_medium = false;
     for (const TriangleMesh& mesh : scene.meshes) {
         const Material& m = scene.materials[mesh.material];
         any_diffuse |= m.is_diffuse();
         any_specular |= m.is_specular();
         any_glossy |= m.is_glossy();
         any_transmissive |= m.is_transmissive();
+        // Clear solids (sigma_a = 0) attenuate nothing: tracking them alone would be wasted work.
+        any_medium |= bounds_medium(m) && (m.sigma_a.x > 0.0f || m.sigma_a.y > 0.0f || m.sigma_a.z > 0.0f);
     }
 
     fx.emission = fx.area_lights ? yes("emissive geometry present: area lights are sampled")
@@ -101,6 +104,8 @@ Effects analyse_effects(const SceneData& scene) {
                      : scene.default_light ? yes("the default light: a uniform white environment (the scene has no light)")
                      : yes("environment light " + scene.environment->name() + ": importance sampled, seen by escaping rays");
     fx.refraction = any_transmissive ? yes("transmissive surface present") : no("no transmissive surface");
+    fx.media = any_medium ? yes("absorbing volume present: Beer-Lambert on every segment inside it")
+                          : no("no absorbing volume");
     fx.glossy = any_glossy ? yes("rough specular surface present") : no("no glossy surface");
     fx.specular = any_specular ? yes("specular, glossy or transmissive surface present")
                                : no("no specular or transmissive surface");

@@ -59,12 +59,4 @@ inline BsdfSample sample_event(const GltfBsdf& bsdf, Event e, glm::vec2 u, float
     return {};
 }
 
-// Beer-Lambert attenuation over a segment of length t that ended at `surf`:
-// the segment ran inside a solid when it hit that solid from the back.
-inline glm::vec3 medium_transmittance(const Surface& surf, float t) {
-    const ShadingParams& p = surf.params;
-    if (surf.front || p.thin_walled || !(p.transmission > 0.0f && p.metallic < 1.0f)) return glm::vec3(1.0f);
-    return glm::exp(-p.sigma_a * t);
-}
-
 } // namespace pm::detail
