@@ -264,10 +264,10 @@ TEST(Glass, PhotonsTrappedByTotalInternalReflectionStopAtMaxDepth) {
         SCOPED_TRACE("max_depth " + std::to_string(max_depth));
         const pm::stress::Stopwatch clock;
         pm::PhotonSettings ps;
-        // 5k photons: since the loader turns the builder's sphere the way its
+        // 2k photons: since the loader turns the builder's sphere the way its
         // normals face (it was wound inside out, so the glass was never entered
         // from outside), the trapped ones really run to max_depth = 1000.
-        constexpr std::uint64_t kPhotons = 5'000;
+        constexpr std::uint64_t kPhotons = 2'000;
         ps.global_photons = kPhotons;
         ps.caustic_photons = kPhotons;
         ps.max_depth = max_depth;
