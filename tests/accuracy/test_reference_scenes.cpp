@@ -74,9 +74,17 @@ TEST(CornellPlasticReference, HeldRegionMeansMatchTheReference) {
         // 1.1 % and 1.6 % between two Mitsuba plastics (README).
         if (name == "floor_front" || name == "copper_highlight") continue;
         ++held;
+        // The side walls and the ceiling are seen 60-75 deg from their normals, where
+        // photonmap's diffuse base, (1 - A(mu_o)) of the layer's albedo (the
+        // energy-conserving deviation, shading/gltf_bsdf.hpp), is 1-6 % darker than the
+        // spec's (1 - F(VdotH)) base that the reference's plastic is calibrated to
+        // (quadrature at roughness 0.5, F0 0.04: x0.989 at 60 deg, x0.962 at 70, x0.941
+        // at 75); they read -3 to -5.5 % (seed to seed +-0.3 %), so they get 2 % more.
+        const bool grazing = name == "left_wall_red" || name == "right_wall_green" || name == "ceiling";
+        const double tol = grazing ? 0.07 : 0.05;
         const glm::dvec3 a = pm::mean_rgb(img, rect), b = pm::mean_rgb(r.reference, rect);
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(a[c], b[c], 0.05 * b[c] + 0.002) << name << " channel " << c << ": " << a[c] << " vs " << b[c];
+            EXPECT_NEAR(a[c], b[c], tol * b[c] + 0.002) << name << " channel " << c << ": " << a[c] << " vs " << b[c];
     }
     EXPECT_EQ(held, 6);
 }

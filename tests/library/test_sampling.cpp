@@ -2,6 +2,7 @@
 #include "../support/chi2.hpp"
 #include "../support/gltf_builder.hpp"
 
+#include "sampling/multi_jitter.hpp"
 #include "sampling/rng.hpp"
 #include "sampling/warps.hpp"
 #include "scene/light_sampling.hpp"
@@ -11,6 +12,7 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 using namespace pm;
 using namespace pm::detail;
@@ -178,4 +180,30 @@ TEST(Sampling, DirectionalLightCoversTheSceneUniformly) {
     }
     const double p = 16.0 / (M_PI * radius * radius), sigma = std::sqrt(p * (1 - p) / n);
     EXPECT_NEAR(double(hits) / n, p, 5 * sigma);
+}
+
+// Correlated multi-jitter: one point per cell of the m x k grid and per thin row
+// and column of the n x n grid, for any pattern (a prime n: one per thin row/column).
+TEST(MultiJitter, OnePointPerCellPerThinRowAndPerThinColumn) {
+    pm::detail::Rng rng(7, pm::detail::RngDomain::tests, 0);
+    for (int n : {4, 16, 36, 12, 17}) {
+        for (std::uint32_t pattern : {1u, 0xdeadbeefu, 12345u}) {
+            int m = int(std::sqrt(float(n)));
+            while (m > 1 && n % m != 0) --m;
+            const int k = n / m;
+            std::vector<int> rows(n, 0), cols(n, 0), cells(n, 0);
+            for (int s = 0; s < n; ++s) {
+                const glm::vec2 p = pm::detail::multi_jitter(s, n, pattern, {rng.uniform(), rng.uniform()});
+                ASSERT_TRUE(p.x >= 0.0f && p.x < 1.0f && p.y >= 0.0f && p.y < 1.0f);
+                ++cols[std::min(n - 1, int(p.x * float(n)))];
+                ++rows[std::min(n - 1, int(p.y * float(n)))];
+                ++cells[std::min(k - 1, int(p.y * float(k))) * m + std::min(m - 1, int(p.x * float(m)))];
+            }
+            for (int i = 0; i < n; ++i) {
+                EXPECT_EQ(rows[i], 1) << "n " << n << " thin row " << i;
+                EXPECT_EQ(cols[i], 1) << "n " << n << " thin column " << i;
+                EXPECT_EQ(cells[i], 1) << "n " << n << " cell " << i;
+            }
+        }
+    }
 }

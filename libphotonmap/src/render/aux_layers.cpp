@@ -33,7 +33,7 @@ AuxLayers render_aux_layers(const SceneData& scene, const Camera& camera, const 
                 for (int s = 0; s < spp; ++s) {
                     // The first pass's samples of render(): same streams, same positions.
                     Rng rng(settings.seed, RngDomain::pixels, pixel * std::uint64_t(max_spp) + std::uint64_t(s));
-                    const glm::vec2 j = pixel_jitter(rng, s, spp);
+                    const glm::vec2 j = pixel_jitter(rng, s, spp, jitter_pattern(settings.seed, pixel, 0));
                     const Ray ray = rays.ray(float(x) + j.x, float(y) + j.y);
                     const Hit hit = scene.bvh->intersect(ray);
                     if (!hit.valid()) continue;

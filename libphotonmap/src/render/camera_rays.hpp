@@ -1,6 +1,7 @@
 #pragma once
 #include "../geometry/ray.hpp"
 #include "../sampling/rng.hpp"
+#include "../sampling/multi_jitter.hpp"
 #include "../sampling/warps.hpp"
 #include <photonmap/camera.hpp>
 
@@ -38,11 +39,18 @@ private:
     float m_tan, m_aspect, m_w, m_h;
 };
 
-// Camera sample s of spp within a pixel: stratified jitter drawn first from the
-// sample's stream, so every pass over the same pixel sees the same positions.
-inline glm::vec2 pixel_jitter(Rng& rng, int s, int spp) {
+// The pattern of the pass that takes samples [first, first + count) of a pixel.
+inline std::uint32_t jitter_pattern(std::uint64_t seed, std::uint64_t pixel, int first) {
+    return std::uint32_t(mix64(mix64(seed ^ 0x5851f42d4c957f2dULL) ^ mix64(pixel * 4096u + std::uint64_t(first))));
+}
+
+// Camera sample s of the `count` a pass takes in a pixel: correlated
+// multi-jittered over the pixel by the pass's pattern (multi_jitter.hpp),
+// jittered by the sample's own stream (drawn first), so every pass over the
+// same pixel sees the same positions.
+inline glm::vec2 pixel_jitter(Rng& rng, int s, int count, std::uint32_t pattern) {
     const float jx = rng.uniform(), jy = rng.uniform();
-    return stratify(s, spp, {jx, jy});
+    return multi_jitter(s, count, pattern, {jx, jy});
 }
 
 } // namespace pm::detail

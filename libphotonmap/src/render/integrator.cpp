@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -23,6 +24,9 @@ namespace {
 constexpr int kBranchDepth = 2;   // camera paths split at smooth dielectrics up to this depth
 constexpr int kMinDepth = 5;      // Russian roulette on camera and gather paths from this bounce on
 constexpr int kGatherCap = 64;    // safety cap on a gather ray's specular continuations
+// Glossy lobes at least this rough blur what they reflect enough for the
+// estimates of Integrator::radiance's "approximate evaluation" (see there).
+constexpr float kRoughLobe = 0.4f;
 
 class ScopedClock {
 public:
@@ -95,11 +99,16 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
         if (m_scene.lights[li].type == LightType::environment) { // h9b: environment_direct.hpp (MIS)
-            // The diffuse lobe as its albedo / pi; glossy lobes meet the environment by BSDF sampling only.
+            // The diffuse lobe as its albedo / pi; glossy lobes meet the environment by BSDF
+            // sampling, or, where nothing samples them (glossy_samples 0), as their albedo / pi too.
             // Inside an absorbing medium nothing reaches infinity (an unoccluded ray means an open volume).
-            if (want_diffuse)
-                out.diffuse += bsdf.albedo().d * (1.0f / kPi) * medium.transmittance(INFINITY) *
-                               environment_irradiance(m_scene, li, s, area_samples, rng);
+            const bool glossy_here = want_glossy && glossy_samples == 0;
+            if (want_diffuse || glossy_here) {
+                const glm::vec3 e = (1.0f / kPi) * medium.transmittance(INFINITY) *
+                                    environment_irradiance(m_scene, li, s, area_samples, rng);
+                if (want_diffuse) out.diffuse += bsdf.albedo().d * e;
+                if (glossy_here) out.glossy += bsdf.albedo().s * e;
+            }
             continue;
         }
         Direct sum;
@@ -218,6 +227,7 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, 
             if (!smp.ok) continue;
             RayOrigin o = origin;
             o.bsdf_pdf = smp.pdf;
+            o.lobe_roughness = bsdf.roughness();
             sum += smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, o, medium, rng);
         }
         return sum / float(n);
@@ -254,8 +264,37 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
     const glm::vec3 tr = medium.transmittance(hit.t);
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
     const glm::vec3 beta = beta_in * tr / q;
-    const Direct direct = direct_light(s, bsdf, depth == 0 ? m_settings.area_samples : 1, 1, medium, rng);
     glm::vec3 l = emitted(s, ray, hit, origin);
+    if (origin.lobe_roughness >= kRoughLobe && bsdf.has_diffuse() && !bsdf.has_transmission() &&
+        (bsdf.glossy() || !bsdf.has_specular()) && m_plan[Layer::indirect]) {
+        // Seen through a rough glossy lobe: the reflection of this point is blurred
+        // over a wide cone, so its radiance is the global map's irradiance times
+        // the albedo / pi of its diffuse and glossy lobes, as a final-gather ray
+        // takes it (Jensen's approximate evaluation): one lookup instead of
+        // shadow rays, two cache blends and a recursion (cornell-plastic, whose
+        // walls all carry the default dielectric's roughness-0.5 layer).
+        const LobeAlbedo& a = bsdf.albedo();
+        l += (a.d + a.s) * (1.0f / kPi) * m_maps.lookup_irradiance(s.p, s.ng_facing());
+        return tr * l / q;
+    }
+    if (depth >= 1 && bsdf.glossy() && bsdf.has_diffuse() && bsdf.roughness() >= kRoughLobe &&
+        m_plan[Layer::specular] && m_options.glossy != GlossyStrategy::bsdf) {
+        // A rough glossy lobe seen through a sharper one (a wall in the copper
+        // sphere): recursing here cost ~90 % of cornell-plastic's frame (a chain
+        // of glossy bounces per camera sample down to the roulette depth) for a
+        // blurred reflection of a blurred reflection. Its direct light stays exact
+        // (next-event estimation, unweighted since nothing samples the lobe here);
+        // its indirect light is the cached irradiance (the estimate the diffuse
+        // base uses) times the lobe's albedo / pi, exact where the incident field
+        // is uniform.
+        const Direct direct = direct_light(s, bsdf, 1, 0, medium, rng);
+        const int rays = std::max(1, m_settings.gather_rays / 4);
+        const glm::vec3 e = cached_caustic_irradiance(s) + cached_gather_irradiance(s, rays, medium, rng);
+        const LobeAlbedo& a = bsdf.albedo();
+        l += direct.diffuse + direct.glossy + (a.d + a.s) * (1.0f / kPi) * e;
+        return tr * l / q;
+    }
+    const Direct direct = direct_light(s, bsdf, depth == 0 ? m_settings.area_samples : 1, 1, medium, rng);
     if (bsdf.has_diffuse()) l += direct.diffuse + diffuse_radiance(s, bsdf, depth, medium, rng);
     if (m_plan[Layer::specular]) l += specular_radiance(s, bsdf, depth, beta, medium, rng, 1, direct.glossy);
     return tr * l / q;
@@ -299,10 +338,15 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
     const glm::vec3 tr = medium.transmittance(hit.t); // the camera's own segment
     out[Layer::emitted] = emitted(s, ray, hit, {});
+    // Glossy samples at the camera hit: the setting for a lobe that reflects
+    // everything, fewer for a dim one (the 4-10 % layer of a dielectric), at least 1.
+    const int glossy_samples = std::clamp(
+        int(std::ceil(float(m_settings.glossy_samples) * max_component(bsdf.albedo().s))), 1,
+        std::max(1, m_settings.glossy_samples));
     Direct direct;
     {
         ScopedClock t(clock, ComponentClock::slot(Layer::direct));
-        direct = direct_light(s, bsdf, m_settings.area_samples, m_settings.glossy_samples, medium, rng);
+        direct = direct_light(s, bsdf, m_settings.area_samples, glossy_samples, medium, rng);
         out[Layer::direct] = direct.diffuse;
     }
     if (bsdf.has_diffuse()) {
@@ -319,7 +363,7 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
     if (m_plan[Layer::specular]) {
         ScopedClock t(clock, ComponentClock::slot(Layer::specular));
         out[Layer::specular] =
-            specular_radiance(s, bsdf, 0, tr, medium, rng, m_settings.glossy_samples, direct.glossy);
+            specular_radiance(s, bsdf, 0, tr, medium, rng, glossy_samples, direct.glossy);
     }
     if (m_plan[Layer::photons]) {
         ScopedClock t(clock, ComponentClock::slot(Layer::photons));

@@ -64,6 +64,7 @@ struct RayOrigin {
     float bsdf_count = 1.0f; // BSDF samples taken at the vertex
     float light_count = 1.0f; // light samples per area light taken there
     glm::vec3 from{0.0f};    // the vertex
+    float lobe_roughness = 0.0f; // roughness of the glossy lobe that sampled the ray; 0: camera or delta lobe
 };
 
 class Integrator {
@@ -89,7 +90,8 @@ private:
     struct Direct {
         glm::vec3 diffuse{0.0f}, glossy{0.0f};
     };
-    // glossy_samples: BSDF samples the glossy lobe takes at this vertex (for the MIS weight).
+    // glossy_samples: BSDF samples the glossy lobe takes at this vertex (for the MIS weight);
+    // 0: none, so next-event estimation carries the glossy lobe's direct light alone.
     Direct direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples, int glossy_samples,
                         const MediumStack& medium, Rng& rng) const;
     glm::vec3 caustic_irradiance(const Surface& s) const;

@@ -123,10 +123,11 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
         const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
         const detail::LookupMemo::PixelScope memo; // record blends reused among these samples only
+        const std::uint32_t pattern = detail::jitter_pattern(settings.seed, pixel, first);
         for (int b = 0; b < count; ++b) {
             const std::uint64_t index = pixel * std::uint64_t(max_spp) + std::uint64_t(first + b);
             detail::Rng rng(settings.seed, detail::RngDomain::pixels, index);
-            const glm::vec2 j = detail::pixel_jitter(rng, b, count);
+            const glm::vec2 j = detail::pixel_jitter(rng, b, count, pattern);
             clock.active = index % detail::ComponentClock::kClockEvery == 0; // sampled timers
             const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
             ++ps.taken;

@@ -53,6 +53,7 @@ public:
 
     const LobeAlbedo& albedo() const { return m_albedo; }
     bool glossy() const { return m_glossy; }            // s is a rough (non-delta) lobe
+    float roughness() const { return m_rough; }
     bool has_diffuse() const;
     bool has_specular() const;
     bool has_transmission() const;
