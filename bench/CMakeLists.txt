@@ -17,3 +17,7 @@ endif()
 find_package(embree 3 REQUIRED CONFIG)
 add_executable(perf_bench perf_bench.cpp)
 target_link_libraries(perf_bench PRIVATE photonmap_internal embree pm_flann)
+
+# Load time of one glTF/GLB (README, glTF section: one JSON parse per load).
+add_executable(load_bench load_bench.cpp)
+target_link_libraries(load_bench PRIVATE photonmap)

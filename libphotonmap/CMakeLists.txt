@@ -18,15 +18,19 @@ add_library(photonmap SHARED
   src/cache/map_caches.cpp
   src/cache/record_cache.cpp
   src/camera/camera_path.cpp
+  src/core/json_scan.cpp
   src/core/names.cpp
   src/geometry/embree_scene.cpp
   src/gltf/glb_container.cpp
   src/gltf/gltf_accessor.cpp
   src/gltf/gltf_accessor_data.cpp
+  src/gltf/gltf_builder_input.cpp
   src/gltf/gltf_environment.cpp
   src/gltf/gltf_image_check.cpp
+  src/gltf/gltf_input.cpp
+  src/gltf/gltf_instanced_triangles.cpp
   src/gltf/gltf_loader.cpp
-  src/gltf/gltf_parser_input.cpp
+  src/gltf/gltf_model.cpp
   src/gltf/gltf_tangents.cpp
   src/gltf/gltf_textures.cpp
   src/gltf/gltf_uri.cpp

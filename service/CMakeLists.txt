@@ -15,7 +15,6 @@ add_library(photonmapd_core STATIC
   src/content_hash.cpp
   src/frame_job.cpp
   src/gltf_precheck.cpp
-  src/json_prescan.cpp
   src/log_text.cpp
   src/map_cache.cpp
   src/metrics.cpp

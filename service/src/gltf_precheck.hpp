@@ -1,11 +1,16 @@
 #pragma once
-// Checks of an upload made before the library sees it: its media type, and
-// what it would cost to parse and to load. Everything about the validity of
-// the bytes (container, JSON, external uris) stays the library's:
-// load_upload loads with LoadOptions::allow_external_files = false.
-#include "json_prescan.hpp"
+// Checks of an upload made before it is loaded: its media type, and what it
+// would cost to load. The upload is read once (pm::GltfInput: the GLB
+// container split, the JSON scanned against --max-json-depth and
+// --max-json-values, then parsed); the same parsed input is what is loaded
+// (pm::Scene::load), so its JSON is parsed once. Everything about the
+// validity of the bytes (container, JSON, external uris) stays the
+// library's: uploads load with LoadOptions::allow_external_files = false
+// (scene_builder.hpp).
+#include "service_limits.hpp"
 
-#include <cstdint>
+#include <photonmap/gltf_input.hpp>
+
 #include <span>
 #include <string>
 
@@ -16,19 +21,15 @@ namespace pmd {
 // (";charset=...") are ignored.
 bool is_scene_media_type(const std::string& content_type);
 
-struct UploadFacts {
-    bool glb = false;
-    // Triangles once every node's mesh is instanced, counted from the
-    // accessors' counts without decoding any buffer: the loader's memory is
-    // about proportional to it (~115 bytes per triangle measured), so a small
-    // file instancing a mesh on thousands of nodes is refused before loading.
-    std::uint64_t triangles = 0;
-};
-
-// Scans the JSON (of a .gltf, or a GLB's JSON chunk) against `json` (depth
-// and value count, before anything is parsed), then parses it without its
-// long strings (data: URIs) to count triangles. Throws pm::SceneError for a
-// limit crossed; malformed input is left to the library (facts stay zero).
-UploadFacts check_upload(std::span<const unsigned char> bytes, const JsonLimits& json);
+// Reads the upload with `options` (whose json limits are limits.json) and
+// refuses, before any buffer is decoded: JSON past the limits (422
+// invalid_scene naming the flag), a GLB under a JSON media type (415), more
+// triangles once every node's mesh is instanced than --max-triangles (422
+// limit_exceeded: the loader's memory is about proportional to them, ~115
+// bytes per triangle measured, so a small file instancing a mesh on
+// thousands of nodes is refused before loading). Malformed input throws the
+// library's pm::SceneError (422). `bytes` must outlive the input.
+pm::GltfInput read_upload(std::span<const unsigned char> bytes, const std::string& content_type,
+                          const pm::LoadOptions& options, const Limits& limits);
 
 } // namespace pmd

@@ -44,13 +44,19 @@ struct PhaseWeights {
 
 } // namespace
 
-std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name,
-                                             const SceneLighting& lighting) {
+pm::LoadOptions upload_options(const std::string& source_name, const SceneLighting& lighting,
+                               const pm::JsonLimits& json) {
     pm::LoadOptions options;
     apply(lighting, options);
     options.allow_external_files = false;
     options.source_name = source_name;
-    return pm::Scene::load_from_memory(bytes, options);
+    options.json = json;
+    return options;
+}
+
+std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name,
+                                             const SceneLighting& lighting) {
+    return pm::Scene::load_from_memory(bytes, upload_options(source_name, lighting));
 }
 
 BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::ThreadSettings threads) {

@@ -14,9 +14,14 @@
 
 namespace pmd {
 
-// pm::Scene::load_from_memory with allow_external_files = false: a uri that is
-// not a data: URI is a pm::SceneError. Throws pm::SceneError on bad input.
-// `lighting`: the upload's environment / default_light parameters.
+// How every upload loads: allow_external_files = false (a uri that is not a
+// data: URI is a pm::SceneError; the library owns that policy), the upload's
+// environment / default_light parameters, and the JSON limits.
+pm::LoadOptions upload_options(const std::string& source_name, const SceneLighting& lighting,
+                               const pm::JsonLimits& json = {});
+
+// pm::Scene::load_from_memory with upload_options (stored bytes: they passed
+// the JSON limits when uploaded). Throws pm::SceneError on bad input.
 std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name,
                                              const SceneLighting& lighting = {});
 

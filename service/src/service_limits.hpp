@@ -1,7 +1,7 @@
 #pragma once
 // Per-request limits of photonmapd. Every one is a command-line flag; a
 // request past a limit is refused with 400 (413 for the body) naming it.
-#include "json_prescan.hpp"
+#include <photonmap/json_scan.hpp>
 
 #include <cstddef>
 #include <cstdint>
@@ -20,8 +20,14 @@ struct Limits {
     // --max-triangles, after instancing (the library's own cap is 2^25); the
     // loader needs ~115 bytes per triangle, so 2M keeps a load near 250 MiB.
     std::uint64_t max_triangles = 2'000'000;
-    JsonLimits json;                                       // --max-json-depth, --max-json-values (uploads, paths)
+    // --max-json-depth, --max-json-values (uploads, paths): checked by pm::scan_json before any parse.
+    pm::JsonLimits json{128, 1'000'000};
     int max_waiting_frames = 32;                           // --max-waiting-frames: frames waiting for a build at once
 };
+
+// The flag that sets the limit a scan crossed, for the message of the refusal.
+inline const char* json_limit_flag(pm::JsonScan::Crossed crossed) {
+    return crossed == pm::JsonScan::Crossed::depth ? "--max-json-depth" : "--max-json-values";
+}
 
 } // namespace pmd

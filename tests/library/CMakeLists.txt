@@ -8,6 +8,7 @@ add_executable(library_tests
   test_effects.cpp
   test_gltf_bsdf.cpp
   test_glossy_mis.cpp
+  test_json_scan.cpp
   test_energy.cpp
   test_environment_light.cpp
   test_environment_sampling.cpp

@@ -97,4 +97,46 @@ TEST(GltfPrecheck, UploadsAreLoadedSelfContainedAndMediaTypesChecked) {
     EXPECT_FALSE(pmd::is_scene_media_type("text/plain"));
 }
 
+// read_upload's refusals (the same input then loads: its JSON is parsed once).
+TEST(GltfPrecheck, ReadUploadRefusesWhatWouldCostTooMuchNamingTheFlag) {
+    auto span = [](const std::string& s) {
+        return std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(s.data()), s.size());
+    };
+    auto refusal = [&](const std::string& body, const std::string& type, const pmd::Limits& limits) {
+        try {
+            (void)pmd::read_upload(span(body), type, pmd::upload_options("upload", {}, limits.json), limits);
+        } catch (const pmd::ApiError& e) {
+            return std::to_string(e.status()) + " " + e.code() + ": " + e.what();
+        }
+        return std::string("accepted");
+    };
+    const pmd::Limits limits;
+    const std::string deep = std::string(200, '[') + std::string(200, ']');
+    const std::string deep_refusal = refusal(deep, "model/gltf+json", limits);
+    EXPECT_EQ(deep_refusal.rfind("422 invalid_scene: ", 0), 0u) << deep_refusal;
+    EXPECT_NE(deep_refusal.find("nested deeper than 128 levels (--max-json-depth)"), std::string::npos) << deep_refusal;
+
+    pmd::Limits few = limits;
+    few.json.max_values = 10;
+    const std::string doc = R"({"asset": {"version": "2.0"}, "nodes": [{}, {}, {}, {}, {}, {}, {}, {}, {}, {}]})";
+    const std::string many = refusal(doc, "model/gltf+json", few);
+    EXPECT_NE(many.find("more than 10 values (--max-json-values)"), std::string::npos) << many;
+    EXPECT_EQ(refusal(doc, "model/gltf+json", limits), "accepted");
+
+    // A mesh of 4 triangles on 3 nodes: 12 once instanced.
+    const std::string instanced = R"({"asset": {"version": "2.0"}, "accessors": [{"count": 12}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}, {"mesh": 0}, {"mesh": 0}]})";
+    pmd::Limits eleven = limits;
+    eleven.max_triangles = 11;
+    const std::string triangles = refusal(instanced, "model/gltf+json", eleven);
+    EXPECT_EQ(triangles.rfind("422 limit_exceeded: the scene has 12 triangles", 0), 0u) << triangles;
+    EXPECT_NE(triangles.find("(--max-triangles)"), std::string::npos) << triangles;
+    eleven.max_triangles = 12;
+    EXPECT_EQ(refusal(instanced, "model/gltf+json", eleven), "accepted");
+
+    // Invalid JSON is the library's SceneError (422 invalid_scene at the router).
+    EXPECT_THROW((void)pmd::read_upload(span("{\"asset\": "), "", pmd::upload_options("upload", {}), limits),
+                 pm::SceneError);
+}
+
 } // namespace

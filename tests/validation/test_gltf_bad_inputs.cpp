@@ -2,6 +2,8 @@
 // names the element that is wrong. A valid one-triangle document is the
 // starting point (and is checked to load), so that each case breaks one thing.
 #include <photonmap/error.hpp>
+#include <photonmap/gltf_input.hpp>
+#include <photonmap/json_scan.hpp>
 #include <photonmap/scene.hpp>
 
 #include <gtest/gtest.h>
@@ -135,6 +137,57 @@ TEST(GltfBadInputs, MalformedJson) {
     expect_refused([] { load_text(R"([{"asset": {"version": "2.0"}}])"); }, {"must be an object"});
     expect_refused([] { load_text(std::string(100000, '[') + std::string(100000, ']')); }, {"nested deeper"});
     expect_refused([] { load_text(R"({"asset": {"version": "1.0"}})"); }, {"asset.version"});
+}
+
+TEST(GltfBadInputs, JsonPastTheLoadOptionsLimitsIsRefusedBeforeParsing) {
+    const std::string text = triangle().dump();
+    const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+    auto crossed = [&](pm::JsonLimits limits) {
+        try {
+            pm::Scene::load_from_memory(bytes, {.source_name = "bad.gltf", .json = limits});
+        } catch (const pm::JsonLimitError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind("bad.gltf: invalid JSON: ", 0), 0u) << e.what();
+            EXPECT_EQ(e.where().file, "bad.gltf");
+            return e.crossed();
+        }
+        return pm::JsonScan::Crossed::nothing;
+    };
+    // The triangle nests 5 deep (meshes[0].primitives[0].attributes) and holds ~100 values.
+    EXPECT_EQ(crossed({.max_depth = 4}), pm::JsonScan::Crossed::depth);
+    EXPECT_EQ(crossed({.max_depth = 64, .max_values = 20}), pm::JsonScan::Crossed::values);
+    EXPECT_EQ(crossed({.max_depth = 64, .max_values = 1000}), pm::JsonScan::Crossed::nothing);
+}
+
+TEST(GltfBadInputs, AnInputReadOnceLoadsOnce) {
+    // Instanced on three nodes (one of them a child): three triangles once loaded.
+    const json doc = triangle([](json& d) {
+        d["nodes"] = {{{"mesh", 0}, {"children", {1}}}, {{"mesh", 0}, {"translation", {0, 0, 1}}},
+                      {{"mesh", 0}, {"translation", {0, 0, 2}}}};
+        d["scenes"][0]["nodes"] = {0, 2};
+    });
+    const std::string text = doc.dump();
+    const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+    const pm::LoadOptions options{.source_name = "ok.gltf"};
+    pm::GltfInput input = pm::GltfInput::read(bytes, options);
+    EXPECT_FALSE(input.is_glb());
+    EXPECT_EQ(input.instanced_triangles(), 3u);
+    EXPECT_EQ(pm::Scene::load(std::move(input), options)->triangle_count(), 3u);
+    // Its document went into that scene.
+    EXPECT_THROW(pm::Scene::load(std::move(input), options), pm::SceneError);
+
+    const std::vector<unsigned char> glb = to_glb(triangle());
+    pm::GltfInput binary = pm::GltfInput::read(glb, options);
+    EXPECT_TRUE(binary.is_glb());
+    EXPECT_EQ(binary.instanced_triangles(), 1u);
+    EXPECT_EQ(pm::Scene::load(std::move(binary), options)->triangle_count(), 1u);
+
+    // Refusals of the read itself name the source.
+    expect_refused([] { pm::GltfInput::read({}, {.source_name = "bad.gltf"}); }, {"empty input"});
+    expect_refused([] {
+        const std::string broken = R"({"asset": )";
+        pm::GltfInput::read({reinterpret_cast<const unsigned char*>(broken.data()), broken.size()},
+                            {.source_name = "bad.gltf"});
+    }, {"invalid JSON"});
 }
 
 TEST(GltfBadInputs, IndexOutOfRange) {

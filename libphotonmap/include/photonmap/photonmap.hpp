@@ -6,9 +6,11 @@
 #include <photonmap/environment.hpp>
 #include <photonmap/error.hpp>
 #include <photonmap/frame.hpp>
-#include <photonmap/layers.hpp>
+#include <photonmap/gltf_input.hpp>
 #include <photonmap/image_io.hpp>
 #include <photonmap/image_metrics.hpp>
+#include <photonmap/json_scan.hpp>
+#include <photonmap/layers.hpp>
 #include <photonmap/light.hpp>
 #include <photonmap/material.hpp>
 #include <photonmap/photon_maps.hpp>

@@ -4,6 +4,7 @@
 #include <photonmap/camera.hpp>
 #include <photonmap/effects.hpp>
 #include <photonmap/environment.hpp>
+#include <photonmap/json_scan.hpp>
 #include <photonmap/light.hpp>
 #include <photonmap/material.hpp>
 
@@ -19,6 +20,7 @@
 namespace pm {
 
 namespace detail { struct SceneData; }
+class GltfInput;
 
 struct Bounds {
     glm::vec3 lo{0.0f};
@@ -40,6 +42,9 @@ struct LoadOptions {
     // no environment) gets the default light, a uniform white environment
     // (kDefaultEnvironmentRadiance), with a warning. False: it stays black.
     bool default_light = true;
+    // Limits of the JSON text, checked by one scan before it is parsed
+    // (JsonLimitError past them). photonmapd passes its --max-json-* flags.
+    JsonLimits json;
 };
 
 class Scene {
@@ -52,6 +57,10 @@ public:
     static std::shared_ptr<const Scene> load_from_memory(std::span<const unsigned char> bytes,
                                                          const LoadOptions& options,
                                                          const std::filesystem::path& base_dir = {});
+    // An input GltfInput::read parsed (with the same options): validated and
+    // built without parsing its JSON again.
+    static std::shared_ptr<const Scene> load(GltfInput&& input, const LoadOptions& options,
+                                             const std::filesystem::path& base_dir = {});
 
     explicit Scene(std::unique_ptr<detail::SceneData> data);
     ~Scene();

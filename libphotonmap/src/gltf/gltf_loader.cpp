@@ -2,6 +2,7 @@
 
 #include "gltf_accessor.hpp"
 #include "gltf_environment.hpp"
+#include "gltf_model.hpp"
 #include "gltf_tangents.hpp"
 #include "gltf_textures.hpp"
 #include "gltf_validation.hpp"
@@ -32,39 +33,6 @@ const std::set<std::string> kSupportedExtensions = {
     "KHR_texture_transform",      "KHR_mesh_quantization",           "KHR_materials_unlit"};
 
 constexpr int kMaxNodeDepth = 256;
-
-// tinygltf reads only the in-memory resources prepare_gltf resolved; it never touches the file system.
-struct LoaderFs {
-    std::map<std::string, std::vector<unsigned char>>* resources = nullptr;
-};
-
-bool fs_file_exists(const std::string& path, void* user) {
-    return static_cast<LoaderFs*>(user)->resources->count(path) != 0;
-}
-
-std::string fs_expand(const std::string& path, void*) { return path; }
-
-bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    auto& resources = *static_cast<LoaderFs*>(user)->resources;
-    const auto it = resources.find(path);
-    if (it == resources.end()) {
-        if (err) *err += "resource '" + path + "' not found\n";
-        return false;
-    }
-    *out = std::move(it->second);
-    return true;
-}
-
-bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-    if (err) *err += "writing files is not allowed\n";
-    return false;
-}
-
-// Images never reach tinygltf (the validator hands their bytes to GltfTextures).
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                void*) {
-    return true;
-}
 
 double number(const tinygltf::Value& obj, const char* key, double fallback) {
     if (!obj.IsObject() || !obj.Has(key)) return fallback;
@@ -472,33 +440,17 @@ private:
 
 } // namespace
 
-std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const LoadOptions& options,
+std::unique_ptr<SceneData> load_gltf(ParsedGltf parsed, const LoadOptions& options,
                                      const std::filesystem::path& base_dir) {
     const std::string& source = options.source_name;
-    if (bytes.empty()) throw SceneError(source + ": empty input");
-    if (bytes.size() > (std::size_t(1) << 31)) throw SceneError(source + ": input larger than 2 GiB");
-
-    // Validate (throws SceneError) and resolve every buffer; tinygltf gets the rewritten JSON.
+    // Validate (throws SceneError) and resolve every buffer; the model is
+    // filled from the same parsed document (gltf_model.hpp: tinygltf does not parse it again).
     PreparedGltf prepared = prepare_gltf(
-        bytes, {source, base_dir, options.allow_external_files, {kSupportedExtensions.begin(), kSupportedExtensions.end()}});
-
-    LoaderFs fs_state{&prepared.resources};
-    tinygltf::TinyGLTF loader;
-    loader.SetImageLoader(skip_image, nullptr);
-    loader.SetFsCallbacks(tinygltf::FsCallbacks{fs_file_exists, fs_expand, fs_read, fs_write, &fs_state});
-
+        std::move(parsed),
+        {source, base_dir, options.allow_external_files, {kSupportedExtensions.begin(), kSupportedExtensions.end()}});
     tinygltf::Model model;
-    std::string err, warn;
-    bool ok = false;
-    try {
-        ok = loader.LoadASCIIFromString(&model, &err, &warn, prepared.json.data(), unsigned(prepared.json.size()), "");
-    } catch (const std::exception& e) {
-        throw SceneError(source + ": glTF parse error: " + e.what());
-    }
-    if (!ok) {
-        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-        throw SceneError(source + ": " + (err.empty() ? std::string("not a valid glTF/GLB file") : err));
-    }
+    fill_model(prepared.document, std::move(prepared.buffers), model);
+    prepared.document = nullptr; // the builder reads the model
 
     auto data = std::make_unique<SceneData>();
     data->source = source;
@@ -506,9 +458,14 @@ std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const
     try {
         Builder(model, prepared, *data).run();
     } catch (const SceneError& e) {
-        throw SceneError(source + ": " + e.what());
+        throw SceneError(source + ": " + e.what(), ErrorLocation{source, e.where().element});
     }
     return data;
+}
+
+std::unique_ptr<SceneData> load_gltf(std::span<const unsigned char> bytes, const LoadOptions& options,
+                                     const std::filesystem::path& base_dir) {
+    return load_gltf(parse_gltf(bytes, options.source_name, options.json), options, base_dir);
 }
 
 } // namespace pm::detail

@@ -1,7 +1,6 @@
 #include "gltf_validation.hpp"
 
-#include "glb_container.hpp"
-#include "gltf_parser_input.hpp"
+#include "gltf_builder_input.hpp"
 #include "gltf_uri.hpp"
 #include "gltf_validation_context.hpp"
 #include <photonmap/error.hpp>
@@ -15,7 +14,6 @@ namespace {
 
 using gltf::Json;
 
-constexpr std::size_t kMaxJsonDepth = 256;
 constexpr std::size_t kMaxErrorsInMessage = 4;
 
 std::string format_issue(const gltf::Issue& issue) {
@@ -45,32 +43,9 @@ bool ends_with_glb(const std::string& name) {
     return ext == ".glb";
 }
 
-// Nesting depth of arrays and objects, without parsing (a deep document
-// would otherwise exhaust the stack of a recursive parser).
-std::size_t json_depth(std::span<const unsigned char> text) {
-    std::size_t depth = 0, deepest = 0;
-    bool in_string = false, escaped = false;
-    for (const unsigned char c : text) {
-        if (in_string) {
-            if (escaped) escaped = false;
-            else if (c == '\\') escaped = true;
-            else if (c == '"') in_string = false;
-            continue;
-        }
-        if (c == '"') in_string = true;
-        else if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
-        else if ((c == ']' || c == '}') && depth > 0) --depth;
-    }
-    return deepest;
-}
-
 std::optional<Json> parse_json(std::span<const unsigned char> text, gltf::Report& report) {
     if (text.size() >= 3 && text[0] == 0xEF && text[1] == 0xBB && text[2] == 0xBF) {
         report.error("", "invalid JSON: byte order mark (BOM) at the start of the UTF-8 stream");
-        return std::nullopt;
-    }
-    if (json_depth(text) > kMaxJsonDepth) {
-        report.error("", "invalid JSON: nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
         return std::nullopt;
     }
     try {
@@ -91,27 +66,43 @@ std::optional<Json> parse_json(std::span<const unsigned char> text, gltf::Report
 
 } // namespace
 
-PreparedGltf prepare_gltf(std::span<const unsigned char> bytes, const GltfValidationOptions& options) {
-    gltf::Context ctx;
-    const std::string& source = options.source;
-
-    // Container and JSON.
+ParsedGltf parse_gltf(std::span<const unsigned char> bytes, const std::string& source, const JsonLimits& limits) {
+    ParsedGltf out;
+    out.source = source;
+    if (bytes.empty()) throw SceneError(source + ": empty input");
+    if (bytes.size() > (std::size_t(1) << 31)) throw SceneError(source + ": input larger than 2 GiB");
     std::span<const unsigned char> text = bytes;
-    gltf::GlbChunks chunks;
     // GLB by its magic, or by its name unless the bytes are plainly JSON.
     const auto first = std::find_if(bytes.begin(), bytes.end(), [](unsigned char c) { return !std::isspace(c); });
-    ctx.glb = gltf::looks_like_glb(bytes) || (ends_with_glb(source) && (first == bytes.end() || *first != '{'));
-    if (ctx.glb) {
-        chunks = gltf::read_glb(bytes, ctx.report);
-        text = chunks.json;
+    out.glb = gltf::looks_like_glb(bytes) || (ends_with_glb(source) && (first == bytes.end() || *first != '{'));
+    if (out.glb) {
+        out.chunks = gltf::read_glb(bytes, out.report);
+        text = out.chunks.json;
     }
     std::optional<Json> doc;
-    if (!ctx.glb || chunks.has_json) {
-        if (text.empty()) ctx.report.error("", "invalid JSON: the document is empty");
-        else doc = parse_json(text, ctx.report);
+    if (!out.glb || out.chunks.has_json) {
+        if (text.empty()) out.report.error("", "invalid JSON: the document is empty");
+        else {
+            // Scanned first: a deep or huge text costs far more parsed than it weighs.
+            if (const JsonScan scan = scan_json(text, limits); scan.crossed != JsonScan::Crossed::nothing)
+                throw JsonLimitError(source + ": invalid JSON: " + scan.message(limits), ErrorLocation{source, ""},
+                                     scan.crossed);
+            doc = parse_json(text, out.report);
+        }
     }
-    throw_if_errors(ctx.report, source);
-    ctx.root = &*doc;
+    throw_if_errors(out.report, source);
+    out.document = std::move(*doc);
+    return out;
+}
+
+PreparedGltf prepare_gltf(ParsedGltf parsed, const GltfValidationOptions& options) {
+    gltf::Context ctx;
+    const std::string& source = options.source;
+    ctx.report = std::move(parsed.report);
+    ctx.glb = parsed.glb;
+    const gltf::GlbChunks& chunks = parsed.chunks;
+    Json* doc = &parsed.document;
+    ctx.root = doc;
 
     // Declarations first: a required extension the loader cannot honour
     // makes everything else moot.
@@ -123,7 +114,8 @@ PreparedGltf prepare_gltf(std::span<const unsigned char> bytes, const GltfValida
             const auto& supported = options.supported_required_extensions;
             if (std::find(supported.begin(), supported.end(), e.get<std::string>()) == supported.end())
                 throw SceneError(source + ": " + gltf::child_path("extensionsRequired", i) + ": required extension " +
-                                 e.get<std::string>() + " is not supported");
+                                     e.get<std::string>() + " is not supported",
+                                 ErrorLocation{source, gltf::child_path("extensionsRequired", i)});
         }
 
     // Objects, their references, then the data.
@@ -142,7 +134,7 @@ PreparedGltf prepare_gltf(std::span<const unsigned char> bytes, const GltfValida
     if (!ctx.report.has_errors()) gltf::check_accessor_data(ctx);
     throw_if_errors(ctx.report, source);
 
-    PreparedGltf out = gltf::make_parser_input(ctx, std::move(*doc));
+    PreparedGltf out = gltf::make_builder_input(ctx, std::move(*doc));
     std::vector<std::string> warnings;
     for (const gltf::Issue& w : ctx.report.warnings()) warnings.push_back(format_issue(w));
     if (ctx.report.dropped_warnings() > 0)

@@ -7,6 +7,7 @@
 #include "../sampling/warps.hpp"
 #include "../shading/surface_attributes.hpp"
 #include <photonmap/error.hpp>
+#include <photonmap/gltf_input.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/mat2x2.hpp>
@@ -204,10 +205,13 @@ std::shared_ptr<const Scene> Scene::load(const std::filesystem::path& file, cons
     return load_from_memory(bytes, o, file.parent_path());
 }
 
-std::shared_ptr<const Scene> Scene::load_from_memory(std::span<const unsigned char> bytes, const LoadOptions& options,
-                                                     const std::filesystem::path& base_dir) {
+namespace {
+
+// The scene of one glTF load, finalized; every SceneError leaving names its file as a field.
+template <class Load>
+std::shared_ptr<const Scene> finish_load(const LoadOptions& options, Load load) {
     try {
-        auto data = detail::load_gltf(bytes, options, base_dir);
+        std::unique_ptr<detail::SceneData> data = load();
         try {
             detail::attach_environment(*data, options);
             detail::finalize_scene(*data);
@@ -218,10 +222,23 @@ std::shared_ptr<const Scene> Scene::load_from_memory(std::span<const unsigned ch
         }
         return std::make_shared<const Scene>(std::move(data));
     } catch (const SceneError& e) {
-        // Every SceneError leaves the library naming its file as a field.
         if (!e.where().file.empty()) throw;
         throw SceneError(e.what(), ErrorLocation{options.source_name, e.where().element});
     }
+}
+
+} // namespace
+
+std::shared_ptr<const Scene> Scene::load_from_memory(std::span<const unsigned char> bytes, const LoadOptions& options,
+                                                     const std::filesystem::path& base_dir) {
+    return finish_load(options, [&] { return detail::load_gltf(bytes, options, base_dir); });
+}
+
+std::shared_ptr<const Scene> Scene::load(GltfInput&& input, const LoadOptions& options,
+                                         const std::filesystem::path& base_dir) {
+    if (!input.m_parsed) throw SceneError(options.source_name + ": glTF input already loaded", ErrorLocation{options.source_name, ""});
+    std::unique_ptr<detail::ParsedGltf> parsed = std::move(input.m_parsed);
+    return finish_load(options, [&] { return detail::load_gltf(std::move(*parsed), options, base_dir); });
 }
 
 Scene::Scene(std::unique_ptr<detail::SceneData> data) : m_data(std::move(data)) {}

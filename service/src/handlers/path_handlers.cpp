@@ -1,9 +1,9 @@
 // Camera paths: POST a path, GET it, GET its frames by index.
 #include "frame_handlers.hpp"
 #include "../api_error.hpp"
-#include "../json_prescan.hpp"
 
 #include <photonmap/error.hpp>
+#include <photonmap/json_scan.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -28,13 +28,14 @@ HttpResponse post_path(ServiceContext& ctx, const HttpRequest& req) {
     const std::string type = req.header("content-type");
     if (!type.empty() && type.rfind("application/json", 0) != 0)
         throw ApiError(415, "unsupported_media_type", "Content-Type '" + type + "': send application/json");
+    const pm::JsonLimits& limits = ctx.config.limits.json;
+    if (const pm::JsonScan scan = pm::scan_json({reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size()}, limits);
+        scan.crossed != pm::JsonScan::Crossed::nothing)
+        throw ApiError(400, "bad_request",
+                       "camera path: JSON " + scan.message(limits) + " (" + json_limit_flag(scan.crossed) + ")");
     nlohmann::json body;
     try {
-        prescan_json({reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size()},
-                     ctx.config.limits.json, "camera path");
         body = nlohmann::json::parse(req.body);
-    } catch (const JsonTooLarge& e) {
-        throw ApiError(400, "bad_request", e.what());
     } catch (const nlohmann::json::exception& e) {
         throw ApiError(400, "bad_request", std::string("invalid JSON: ") + e.what());
     }

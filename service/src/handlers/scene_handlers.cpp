@@ -33,11 +33,6 @@ nlohmann::json resource_of(const ServiceContext& ctx, const StoredScene& s) {
     return scene_resource(s, ctx.cache.info(s.id), ctx.cache.record(s.id));
 }
 
-bool is_json_type(const std::string& content_type) {
-    const std::string t = content_type.substr(0, content_type.find(';'));
-    return t.find("json") != std::string::npos;
-}
-
 HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     const Limits& limits = ctx.config.limits;
     const std::string type = req.header("content-type");
@@ -55,17 +50,10 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(req.body.data()), req.body.size());
 
     // Refuse what would cost too much to parse or to load (JSON shape,
-    // triangles after instancing) before the library sees it.
-    const UploadFacts facts = check_upload(bytes, limits.json);
-    if (facts.glb && is_json_type(type))
-        throw ApiError(415, "unsupported_media_type",
-                       "the body is a GLB (binary glTF) but Content-Type is '" + type +
-                           "': send it as model/gltf-binary");
-    if (facts.triangles > limits.max_triangles)
-        throw ApiError(422, "limit_exceeded",
-                       "the scene has " + std::to_string(facts.triangles) +
-                           " triangles once its meshes are instanced on their nodes; the limit is " +
-                           std::to_string(limits.max_triangles) + " (--max-triangles)");
+    // triangles after instancing) before the library builds anything; the
+    // input read here is what loads below (its JSON is parsed once).
+    const pm::LoadOptions options = upload_options("upload", lighting, limits.json);
+    const auto input = std::make_shared<pm::GltfInput>(read_upload(bytes, type, options, limits));
     const std::string id = scene_id(bytes, settings, lighting_key(lighting));
 
     int status = 200;
@@ -81,7 +69,8 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         bool joined = false;
         std::shared_ptr<const pm::Scene> scene;
         try {
-            scene = ctx.loader.load(id, [bytes, lighting] { return load_upload(bytes, "upload", lighting); }, &joined);
+            scene = ctx.loader.load(id, [input, options] { return pm::Scene::load(std::move(*input), options); },
+                                    &joined);
         } catch (const LoaderBusy& e) {
             throw ApiError(503, "busy", std::string(e.what()) + "; retry later", {{"Retry-After", "2"}});
         } catch (const pm::Cancelled&) {

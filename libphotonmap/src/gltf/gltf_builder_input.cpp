@@ -1,6 +1,4 @@
-#include "gltf_parser_input.hpp"
-
-#include <cmath>
+#include "gltf_builder_input.hpp"
 
 namespace pm::detail::gltf {
 
@@ -9,17 +7,6 @@ namespace {
 // Sparse accessors without a bufferView are expanded by the builder; past
 // this count such geometry is skipped instead.
 constexpr std::int64_t kMaxZeroBasedVertices = std::int64_t(1) << 20;
-
-// 1.0 -> 1: the parser wants integers where the schema has integers, and
-// JSON does not distinguish them.
-void integral_numbers(Json& v) {
-    if (v.is_number_float()) {
-        const double d = v.get<double>();
-        if (std::isfinite(d) && std::floor(d) == d && std::abs(d) <= 9007199254740992.0) v = std::int64_t(d);
-    } else if (v.is_array() || v.is_object()) {
-        for (Json& e : v) integral_numbers(e);
-    }
-}
 
 // Why the values of an accessor cannot be read, or empty when they can.
 std::string missing_data(const Context& ctx, std::int64_t index) {
@@ -51,15 +38,13 @@ Json* member(Json& obj, const char* key) {
 
 } // namespace
 
-PreparedGltf make_parser_input(Context& ctx, Json doc) {
+PreparedGltf make_builder_input(Context& ctx, Json doc) {
     PreparedGltf out;
-    integral_numbers(doc);
 
-    // Buffers become in-memory resources; one without data becomes a single
-    // zero byte (nothing the builder reads refers to it, see below).
+    // Buffers travel as bytes beside the document; one without data becomes
+    // a single zero byte (nothing the builder reads refers to it, see below).
     if (Json* buffers = member(doc, "buffers")) {
         for (std::size_t i = 0; i < buffers->size(); ++i) {
-            const std::string name = "photonmap-buffer-" + std::to_string(i) + ".bin";
             BufferInfo& b = ctx.buffers[i];
             std::vector<unsigned char> bytes;
             if (b.has_data) {
@@ -73,9 +58,10 @@ PreparedGltf make_parser_input(Context& ctx, Json doc) {
                 bytes.assign(1, 0);
             }
             Json& obj = (*buffers)[i];
-            obj["uri"] = name;
             obj["byteLength"] = bytes.size();
-            out.resources.emplace(name, std::move(bytes));
+            obj.erase("uri"); // a data: URI is most of a .gltf's text; its bytes are decoded
+
+            out.buffers.push_back(std::move(bytes));
         }
     }
     // Images travel as bytes beside the document (decoded by the loader);
@@ -150,7 +136,7 @@ PreparedGltf make_parser_input(Context& ctx, Json doc) {
             }
         }
     }
-    out.json = doc.dump(-1, ' ', false, Json::error_handler_t::replace);
+    out.document = std::move(doc);
     return out;
 }
 

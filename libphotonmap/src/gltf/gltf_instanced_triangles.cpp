@@ -1,0 +1,64 @@
+#include "gltf_instanced_triangles.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <vector>
+
+namespace pm::detail {
+
+namespace {
+
+using Json = nlohmann::json;
+
+const Json* member(const Json& obj, const char* key) {
+    if (!obj.is_object()) return nullptr;
+    const auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+}
+
+std::uint64_t count_of(const Json* accessors, const Json* index) {
+    if (!accessors || !accessors->is_array() || !index || !index->is_number_unsigned() ||
+        index->get<std::uint64_t>() >= accessors->size())
+        return 0;
+    const Json* c = member((*accessors)[index->get<std::size_t>()], "count");
+    return c && c->is_number_unsigned() ? c->get<std::uint64_t>() : 0;
+}
+
+std::uint64_t mesh_triangles(const Json* accessors, const Json& mesh) {
+    const Json* primitives = member(mesh, "primitives");
+    if (!primitives || !primitives->is_array()) return 0;
+    std::uint64_t total = 0;
+    for (const Json& p : *primitives) {
+        if (!p.is_object()) continue;
+        const Json* m = member(p, "mode");
+        const int mode = m && m->is_number_integer() ? m->get<int>() : 4;
+        std::uint64_t n = 0;
+        if (const Json* indices = member(p, "indices")) n = count_of(accessors, indices);
+        else if (const Json* attributes = member(p, "attributes"))
+            n = count_of(accessors, member(*attributes, "POSITION"));
+        if (mode == 4) total += n / 3;
+        else if ((mode == 5 || mode == 6) && n >= 3) total += n - 2;
+    }
+    return total;
+}
+
+} // namespace
+
+std::uint64_t instanced_triangles(const Json& doc) {
+    const Json* accessors = member(doc, "accessors");
+    const Json* meshes = member(doc, "meshes");
+    const Json* nodes = member(doc, "nodes");
+    if (!meshes || !meshes->is_array() || !nodes || !nodes->is_array()) return 0;
+    std::vector<std::uint64_t> per_mesh(meshes->size());
+    for (std::size_t m = 0; m < meshes->size(); ++m) per_mesh[m] = mesh_triangles(accessors, (*meshes)[m]);
+    std::uint64_t total = 0;
+    for (const Json& n : *nodes) {
+        const Json* mesh = member(n, "mesh");
+        if (!mesh || !mesh->is_number_unsigned()) continue;
+        if (const std::uint64_t m = mesh->get<std::uint64_t>(); m < per_mesh.size()) total += per_mesh[m];
+        if (total > (std::uint64_t(1) << 62)) break;
+    }
+    return total;
+}
+
+} // namespace pm::detail
