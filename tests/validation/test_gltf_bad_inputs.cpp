@@ -228,6 +228,24 @@ TEST(GltfBadInputs, AllTrianglesDegenerate) {
     expect_refused(triangle({}, {0, 0, 0, 1, 1, 1, 2, 2, 2}), {"mesh 0 primitive 0", "degenerate"});
 }
 
+// Errors of the builder (past validation) carry their element as the
+// validator's do: a JSON path, and what a reference names.
+TEST(GltfBadInputs, BuilderErrorsNameTheirElement) {
+    auto element = [](const json& doc) {
+        try {
+            load_text(doc.dump());
+        } catch (const pm::SceneError& e) {
+            EXPECT_EQ(e.where().file, "bad.gltf");
+            return e.where().element;
+        }
+        return std::string("loaded");
+    };
+    EXPECT_EQ(element(triangle({}, {0, 0, 0, 1, 1, 1, 2, 2, 2})), "meshes[0].primitives[0]");
+    // Valid numbers whose product with the node's scale is past 1e18.
+    EXPECT_EQ(element(triangle([](json& d) { d["nodes"][0]["scale"] = {1e30, 1e30, 1e30}; })),
+              "nodes[0] → meshes[0].primitives[0].attributes.POSITION → accessors[0]");
+}
+
 TEST(GltfBadInputs, UnsupportedRequiredExtension) {
     expect_refused(triangle([](json& d) {
                        d["extensionsUsed"] = {"KHR_draco_mesh_compression"};

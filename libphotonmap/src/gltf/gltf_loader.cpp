@@ -54,6 +54,33 @@ const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* 
     return it == map.end() ? nullptr : &it->second;
 }
 
+// Errors of the builder carry the element as validator errors do
+// (Error::where().element, a JSON path), so callers need not parse what().
+[[noreturn]] void fail(const std::string& element, const std::string& message) {
+    throw SceneError(message, ErrorLocation{"", element});
+}
+
+// Runs `read`; a SceneError without an element gets `element`.
+template <class Read>
+auto at_element(const std::string& element, Read read) {
+    try {
+        return read();
+    } catch (const SceneError& e) {
+        if (!e.where().element.empty()) throw;
+        fail(element, e.what());
+    }
+}
+
+std::string index_path(const char* collection, std::size_t i) {
+    return std::string(collection) + "[" + std::to_string(i) + "]";
+}
+
+// "meshes[3].primitives[0].attributes.POSITION -> accessors[7]": where the
+// reference is, then what it names.
+std::string accessor_ref(const std::string& at, int accessor) {
+    return at + " → accessors[" + std::to_string(accessor) + "]";
+}
+
 bool finite(const glm::mat4& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -104,10 +131,11 @@ public:
         if (!m_model.scenes.empty()) {
             int s = m_model.defaultScene >= 0 ? m_model.defaultScene : 0;
             if (std::size_t(s) >= m_model.scenes.size())
-                throw SceneError("scene " + std::to_string(s) + " out of range (" +
+                fail("scene", "scene " + std::to_string(s) + " out of range (" +
                                  std::to_string(m_model.scenes.size()) + " scenes)");
             roots = m_model.scenes[std::size_t(s)].nodes;
-            m_out.gltf_environment = read_gltf_environment(m_model, s); // h9b: gltf_environment.hpp
+            m_out.gltf_environment = at_element(index_path("scenes", std::size_t(s)) + ".extras.photonmap_environment",
+                                                [&] { return read_gltf_environment(m_model, s); }); // h9b: gltf_environment.hpp
         } else {
             // No scene: render every node that is nobody's child.
             std::vector<bool> is_child(m_model.nodes.size(), false);
@@ -124,8 +152,7 @@ public:
 private:
     void check_extensions() {
         for (const std::string& ext : m_model.extensionsRequired)
-            if (!kSupportedExtensions.count(ext))
-                throw SceneError("required extension " + ext + " is not supported");
+            if (!kSupportedExtensions.count(ext)) fail("extensionsRequired", "required extension " + ext + " is not supported");
     }
 
     void map_materials() {
@@ -161,7 +188,8 @@ private:
                 in.specular_color = vec3_or(*e, "specularColorFactor", glm::vec3(1.0f));
             }
             if (in.ior == 0.0f) in.ior = 1.0f; // KHR_materials_ior: 0 is the "no refraction" special value
-            m_out.materials.push_back(map_gltf_material(in, where, m_out.warnings));
+            m_out.materials.push_back(
+                at_element(index_path("materials", i), [&] { return map_gltf_material(in, where, m_out.warnings); }));
             m_out.material_textures.push_back(m_textures.material(src, where));
             widen_nominal_for_textures(m_out.materials.back(), m_out.material_textures.back());
         }
@@ -175,27 +203,28 @@ private:
 
     void visit(int index, const glm::mat4& parent, std::vector<bool>& on_path, int depth) {
         const std::string where = "node " + std::to_string(index);
+        const std::string path = "nodes[" + std::to_string(index) + "]";
         if (index < 0 || std::size_t(index) >= m_model.nodes.size())
-            throw SceneError(where + " out of range (" + std::to_string(m_model.nodes.size()) + " nodes)");
-        if (on_path[std::size_t(index)]) throw SceneError(where + ": node hierarchy has a cycle");
-        if (depth > kMaxNodeDepth) throw SceneError(where + ": node hierarchy deeper than " + std::to_string(kMaxNodeDepth));
+            fail(path, where + " out of range (" + std::to_string(m_model.nodes.size()) + " nodes)");
+        if (on_path[std::size_t(index)]) fail(path, where + ": node hierarchy has a cycle");
+        if (depth > kMaxNodeDepth) fail(path, where + ": node hierarchy deeper than " + std::to_string(kMaxNodeDepth));
         const tinygltf::Node& node = m_model.nodes[std::size_t(index)];
         const std::string named = where + (node.name.empty() ? "" : " '" + node.name + "'");
-        const glm::mat4 world = parent * local_transform(node, named);
+        const glm::mat4 world = parent * at_element(path, [&] { return local_transform(node, named); });
 
-        if (node.mesh >= 0) add_mesh(node.mesh, world, named);
-        else if (node.mesh < -1) throw SceneError(named + ": mesh " + std::to_string(node.mesh) + " out of range");
-        if (node.camera >= 0) add_camera(node.camera, world, named);
-        if (const auto* e = extension(node.extensions, "KHR_lights_punctual")) add_light(*e, world, named);
+        if (node.mesh >= 0) add_mesh(node.mesh, world, named, path);
+        else if (node.mesh < -1) fail(path + ".mesh", named + ": mesh " + std::to_string(node.mesh) + " out of range");
+        if (node.camera >= 0) add_camera(node.camera, world, named, path);
+        if (const auto* e = extension(node.extensions, "KHR_lights_punctual")) add_light(*e, world, named, path);
 
         on_path[std::size_t(index)] = true;
         for (int child : node.children) visit(child, world, on_path, depth + 1);
         on_path[std::size_t(index)] = false;
     }
 
-    void add_mesh(int mesh_index, const glm::mat4& world, const std::string& node_where) {
+    void add_mesh(int mesh_index, const glm::mat4& world, const std::string& node_where, const std::string& node_path) {
         if (std::size_t(mesh_index) >= m_model.meshes.size())
-            throw SceneError(node_where + ": mesh " + std::to_string(mesh_index) + " out of range (" +
+            fail(node_path + ".mesh", node_where + ": mesh " + std::to_string(mesh_index) + " out of range (" +
                              std::to_string(m_model.meshes.size()) + " meshes)");
         const tinygltf::Mesh& mesh = m_model.meshes[std::size_t(mesh_index)];
         const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
@@ -203,10 +232,11 @@ private:
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const tinygltf::Primitive& prim = mesh.primitives[p];
             const std::string where = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(p);
+            const std::string path = index_path("meshes", std::size_t(mesh_index)) + ".primitives[" + std::to_string(p) + "]";
             const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
             if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
                 mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-                if (mode < 0 || mode > 6) throw SceneError(where + ": invalid mode " + std::to_string(mode));
+                if (mode < 0 || mode > 6) fail(path + ".mode", where + ": invalid mode " + std::to_string(mode));
                 m_out.warnings.push_back(where + ": points and lines are not rendered");
                 continue;
             }
@@ -215,29 +245,34 @@ private:
                 m_out.warnings.push_back(where + ": no POSITION attribute; skipped");
                 continue;
             }
-            std::vector<glm::vec3> positions = read_vec3_accessor(m_model, pos_it->second, where);
+            const std::string position_ref = accessor_ref(path + ".attributes.POSITION", pos_it->second);
+            std::vector<glm::vec3> positions =
+                at_element(position_ref, [&] { return read_vec3_accessor(m_model, pos_it->second, where); });
             std::vector<glm::vec3> normals;
             if (const auto n_it = prim.attributes.find("NORMAL"); n_it != prim.attributes.end()) {
-                normals = read_vec3_accessor(m_model, n_it->second, where);
+                const std::string normal_ref = accessor_ref(path + ".attributes.NORMAL", n_it->second);
+                normals = at_element(normal_ref, [&] { return read_vec3_accessor(m_model, n_it->second, where); });
                 if (normals.size() != positions.size())
-                    throw SceneError(where + ": NORMAL accessor " + std::to_string(n_it->second) + " has " +
+                    fail(normal_ref, where + ": NORMAL accessor " + std::to_string(n_it->second) + " has " +
                                      std::to_string(normals.size()) + " elements, POSITION has " +
                                      std::to_string(positions.size()));
             }
             std::vector<std::uint32_t> raw;
-            if (prim.indices >= 0) raw = read_index_accessor(m_model, prim.indices, where);
+            const std::string indices_ref = accessor_ref(path + ".indices", prim.indices);
+            if (prim.indices >= 0)
+                raw = at_element(indices_ref, [&] { return read_index_accessor(m_model, prim.indices, where); });
             else {
                 raw.resize(positions.size());
                 for (std::size_t i = 0; i < raw.size(); ++i) raw[i] = std::uint32_t(i);
             }
             for (std::size_t i = 0; i < raw.size(); ++i)
                 if (raw[i] >= positions.size())
-                    throw SceneError(where + ": accessor " + std::to_string(prim.indices) + " index " +
+                    fail(indices_ref, where + ": accessor " + std::to_string(prim.indices) + " index " +
                                      std::to_string(i) + " = " + std::to_string(raw[i]) + " out of range (" +
                                      std::to_string(positions.size()) + " vertices)");
             std::vector<std::uint32_t> tris = triangulate(raw, mode);
             if (prim.material >= int(m_out.materials.size()) - 1 || prim.material < -1)
-                throw SceneError(where + ": material " + std::to_string(prim.material) + " out of range");
+                fail(path + ".material", where + ": material " + std::to_string(prim.material) + " out of range");
 
             TriangleMesh out;
             out.name = where + " (" + node_where + ")";
@@ -247,7 +282,7 @@ private:
                 const glm::vec3 w = glm::vec3(world * glm::vec4(v, 1.0f));
                 if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z) ||
                     std::abs(w.x) > 1e18f || std::abs(w.y) > 1e18f || std::abs(w.z) > 1e18f)
-                    throw SceneError(where + ": a transformed position is not finite or too large");
+                    fail(node_path + " → " + position_ref, where + ": a transformed position is not finite or too large");
                 out.positions.push_back(w);
             }
             if (!normals.empty()) {
@@ -293,10 +328,10 @@ private:
                 m_out.warnings.push_back(where + ": " + std::to_string(turned) +
                                          " triangle(s) wound against their NORMALs turned to face the normals' way");
             if (out.indices.empty()) {
-                if (dropped > 0) throw SceneError(where + ": every triangle is degenerate (zero area)");
+                if (dropped > 0) fail(path, where + ": every triangle is degenerate (zero area)");
                 continue;
             }
-            read_surface_attributes(prim, world, flip_winding, positions.size(), where, out);
+            read_surface_attributes(prim, world, flip_winding, positions.size(), where, path, out);
             out.positions.push_back(glm::vec3(0.0f)); // padding Embree may read
             m_out.meshes.push_back(std::move(out));
         }
@@ -305,11 +340,14 @@ private:
     // TEXCOORD_0/1, COLOR_0 and TANGENT (or generated tangents when a normal
     // texture needs them); each must have one element per vertex.
     void read_surface_attributes(const tinygltf::Primitive& prim, const glm::mat4& world, bool flip_winding,
-                                 std::size_t vertices, const std::string& where, TriangleMesh& out) {
+                                 std::size_t vertices, const std::string& where, const std::string& path,
+                                 TriangleMesh& out) {
         auto attribute = [&](const char* name, std::initializer_list<int> widths, int& width) -> std::vector<float> {
             const auto it = prim.attributes.find(name);
             if (it == prim.attributes.end()) return {};
-            std::vector<float> v = read_attribute_accessor(m_model, it->second, width, where + " " + name);
+            std::vector<float> v =
+                at_element(accessor_ref(path + ".attributes." + name, it->second),
+                           [&] { return read_attribute_accessor(m_model, it->second, width, where + " " + name); });
             if (std::find(widths.begin(), widths.end(), width) == widths.end() ||
                 v.size() != vertices * std::size_t(width)) {
                 m_out.warnings.push_back(where + ": " + name + " accessor " + std::to_string(it->second) +
@@ -362,9 +400,10 @@ private:
         return out;
     }
 
-    void add_camera(int index, const glm::mat4& world, const std::string& where) {
+    void add_camera(int index, const glm::mat4& world, const std::string& where, const std::string& node_path) {
+        const std::string path = index_path("cameras", std::size_t(index));
         if (std::size_t(index) >= m_model.cameras.size())
-            throw SceneError(where + ": camera " + std::to_string(index) + " out of range (" +
+            fail(node_path + ".camera", where + ": camera " + std::to_string(index) + " out of range (" +
                              std::to_string(m_model.cameras.size()) + " cameras)");
         const tinygltf::Camera& cam = m_model.cameras[std::size_t(index)];
         const bool ortho = cam.type == "orthographic";
@@ -375,12 +414,12 @@ private:
         }
         const float ymag = ortho ? float(std::abs(cam.orthographic.ymag)) : 0.0f;
         if (ortho && !(ymag > 0.0f && std::isfinite(ymag)))
-            throw SceneError(where + ": camera " + std::to_string(index) + " orthographic ymag " +
+            fail(path + ".orthographic.ymag", where + ": camera " + std::to_string(index) + " orthographic ymag " +
                              std::to_string(ymag) + " must be positive");
         // look_at wants a field of view; an orthographic camera keeps the default one unused.
         const float yfov = ortho ? 0.8f : float(cam.perspective.yfov);
         if (!(yfov > 0.0f && yfov < 3.14159f))
-            throw SceneError(where + ": camera " + std::to_string(index) + " yfov " + std::to_string(yfov) +
+            fail(path + ".perspective.yfov", where + ": camera " + std::to_string(index) + " yfov " + std::to_string(yfov) +
                              " outside (0, pi)");
         const glm::vec3 eye(world * glm::vec4(0, 0, 0, 1));
         const glm::vec3 fwd(world * glm::vec4(0, 0, -1, 0));
@@ -391,17 +430,19 @@ private:
             c.name = cam.name;
             m_out.cameras.push_back(c);
         } catch (const Error& e) {
-            throw SceneError(where + ": camera " + std::to_string(index) + ": " + e.what());
+            fail(node_path + " → " + path, where + ": camera " + std::to_string(index) + ": " + e.what());
         }
     }
 
-    void add_light(const tinygltf::Value& ext, const glm::mat4& world, const std::string& where) {
+    void add_light(const tinygltf::Value& ext, const glm::mat4& world, const std::string& where,
+                   const std::string& node_path) {
         const int index = int(number(ext, "light", -1));
         if (index < 0 || std::size_t(index) >= m_model.lights.size())
-            throw SceneError(where + ": KHR_lights_punctual light " + std::to_string(index) + " out of range (" +
+            fail(node_path + ".extensions.KHR_lights_punctual.light", where + ": KHR_lights_punctual light " + std::to_string(index) + " out of range (" +
                              std::to_string(m_model.lights.size()) + " lights)");
         const tinygltf::Light& src = m_model.lights[std::size_t(index)];
         const std::string lw = where + ": light " + std::to_string(index);
+        const std::string path = "extensions.KHR_lights_punctual.lights[" + std::to_string(index) + "]";
         Light light;
         light.name = src.name.empty() ? "light " + std::to_string(index) : src.name;
         glm::vec3 color(1.0f);
@@ -409,7 +450,7 @@ private:
         const float intensity = float(src.intensity);
         if (!std::isfinite(intensity) || intensity < 0.0f || !std::isfinite(color.x + color.y + color.z) ||
             color.x < 0.0f || color.y < 0.0f || color.z < 0.0f)
-            throw SceneError(lw + ": colour and intensity must be finite and non-negative");
+            fail(path, lw + ": colour and intensity must be finite and non-negative");
         light.intensity = color * intensity;
         light.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
         const glm::vec3 dir(world * glm::vec4(0, 0, -1, 0));
@@ -420,10 +461,10 @@ private:
             light.type = LightType::spot;
             const double inner = src.spot.innerConeAngle, outer = src.spot.outerConeAngle;
             if (!(inner >= 0.0 && outer > 0.0 && inner < outer && outer <= 1.5707964))
-                throw SceneError(lw + ": spot cone angles must satisfy 0 <= inner < outer <= pi/2");
+                fail(path + ".spot", lw + ": spot cone angles must satisfy 0 <= inner < outer <= pi/2");
             light.cos_inner = float(std::cos(inner));
             light.cos_outer = float(std::cos(outer));
-        } else throw SceneError(lw + ": unknown light type '" + src.type + "'");
+        } else fail(path + ".type", lw + ": unknown light type '" + src.type + "'");
         if (src.range > 0.0) m_out.warnings.push_back(lw + ": range is ignored (physical inverse-square falloff)");
         if (light.intensity == glm::vec3(0.0f)) {
             m_out.warnings.push_back(lw + ": zero intensity; ignored");
