@@ -115,7 +115,7 @@ int run(pmd::ServiceConfig config) {
     SceneLoader loader(1, 16);
     Tenants tenants(scenes, cache, config.quotas);
     ServiceContext ctx{config, scenes, paths, cache, renders, metrics, loader, tenants, &draining};
-    metrics.add_gauge("photonmap_scene_loads_total", "Uploads loaded (parsed, BVH, analysis); identical POSTs racing share one",
+    metrics.add_gauge("photonmap_scene_loads_total", "Uploads loaded (validation, geometry, BVH, analysis); identical POSTs racing share one",
                       [&] { return double(loader.loads()); });
     register_routes(router, ctx);
 
