@@ -61,6 +61,10 @@ public:
                                          {"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
     }
 
+    // Merges `fields` (translation, rotation, scale or matrix: a mirroring
+    // transform, say) into the node the last mesh, light or camera call added.
+    void set_last_node(const nlohmann::json& fields) { m_doc["nodes"].back().update(fields); }
+
     // Any glTF material object, as written (for inputs the helpers above cannot express).
     int raw_material(nlohmann::json m) { return material(std::move(m)); }
 

@@ -1,6 +1,7 @@
 #include "embree_scene.hpp"
 
 #include "../scene/scene_data.hpp"
+#include "../shading/back_face_culling.hpp"
 #include "../shading/surface_attributes.hpp"
 #include <photonmap/error.hpp>
 
@@ -73,6 +74,54 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
     }
 }
 
+// Camera rays carry the scene in their context: the second filter stage
+// (after alpha) culls back faces of single-sided materials for them only.
+struct CameraContext {
+    RTCIntersectContext base; // first: Embree hands the filter a pointer to it
+    const SceneData* scene = nullptr;
+};
+
+void camera_filter(const RTCFilterFunctionNArguments* args) {
+    const SceneData& scene = *reinterpret_cast<const CameraContext*>(args->context)->scene;
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const TriangleMesh& mesh = scene.meshes[RTCHitN_geomID(args->hit, args->N, i)];
+        if (!culls_back_faces(scene.materials[mesh.material])) continue;
+        const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
+                            RTCRayN_dir_z(args->ray, args->N, i));
+        if (arrives_at_back(mesh, RTCHitN_primID(args->hit, args->N, i), dir)) args->valid[i] = 0;
+    }
+}
+
+RTCRayHit ray_hit(const Ray& ray) {
+    RTCRayHit rh;
+    rh.ray.org_x = ray.origin.x;
+    rh.ray.org_y = ray.origin.y;
+    rh.ray.org_z = ray.origin.z;
+    rh.ray.dir_x = ray.dir.x;
+    rh.ray.dir_y = ray.dir.y;
+    rh.ray.dir_z = ray.dir.z;
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = ray.tmax;
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+Hit to_hit(const RTCRayHit& rh) {
+    Hit hit;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+    hit.t = rh.ray.tfar;
+    hit.mesh = rh.hit.geomID;
+    hit.triangle = rh.hit.primID;
+    hit.uv = {rh.hit.u, rh.hit.v};
+    return hit;
+}
+
 } // namespace
 
 struct EmbreeScene::Impl {
@@ -80,6 +129,7 @@ struct EmbreeScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
     std::vector<FilterData> filters; // one per mesh, referenced by Embree as user data
+    const SceneData* scene_data = nullptr;
 };
 
 void enable_flush_to_zero() {
@@ -92,13 +142,14 @@ EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes) : EmbreeScene(
 EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes, const SceneData* scene)
     : m_impl(std::make_unique<Impl>()) {
     m_impl->filters.resize(meshes.size());
+    m_impl->scene_data = scene;
     m_impl->device = rtcNewDevice("verbose=0");
     if (!m_impl->device) throw Error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(m_impl->device, on_error, &m_impl->state);
     rtcSetDeviceMemoryMonitorFunction(m_impl->device, on_memory, &m_impl->state);
     m_impl->scene = rtcNewScene(m_impl->device);
     rtcSetSceneBuildQuality(m_impl->scene, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(m_impl->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
 
     for (std::size_t i = 0; i < meshes.size(); ++i) {
         const TriangleMesh& mesh = meshes[i];
@@ -138,29 +189,20 @@ EmbreeScene::~EmbreeScene() {
 Hit EmbreeScene::intersect(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh;
-    rh.ray.org_x = ray.origin.x;
-    rh.ray.org_y = ray.origin.y;
-    rh.ray.org_z = ray.origin.z;
-    rh.ray.dir_x = ray.dir.x;
-    rh.ray.dir_y = ray.dir.y;
-    rh.ray.dir_z = ray.dir.z;
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = ray.tmax;
-    rh.ray.time = 0.0f;
-    rh.ray.mask = 0xffffffffu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = ray_hit(ray);
     rtcIntersect1(m_impl->scene, &context, &rh);
-    Hit hit;
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
-    hit.t = rh.ray.tfar;
-    hit.mesh = rh.hit.geomID;
-    hit.triangle = rh.hit.primID;
-    hit.uv = {rh.hit.u, rh.hit.v};
-    return hit;
+    return to_hit(rh);
+}
+
+Hit EmbreeScene::intersect_camera(const Ray& ray) const {
+    if (!m_impl->scene_data) return intersect(ray);
+    CameraContext context;
+    rtcInitIntersectContext(&context.base);
+    context.base.filter = camera_filter;
+    context.scene = m_impl->scene_data;
+    RTCRayHit rh = ray_hit(ray);
+    rtcIntersect1(m_impl->scene, &context.base, &rh);
+    return to_hit(rh);
 }
 
 bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& dir, float tmax) const {

@@ -26,6 +26,9 @@ public:
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
     Hit intersect(const Ray& ray) const;
+    // A ray from the camera: as intersect, and back faces of single-sided
+    // materials are culled (shading/back_face_culling.hpp). Needs `scene`.
+    Hit intersect_camera(const Ray& ray) const;
     // True when anything blocks the segment origin + t dir, t in (0, tmax).
     bool occluded(const glm::vec3& origin, const glm::vec3& dir, float tmax) const;
     // Bytes held by the BVH (as Embree's memory monitor reports).

@@ -380,9 +380,28 @@ private:
         if (wants_tangents && out.tangents.empty()) {
             const int set = m_out.material_textures[out.material].normal.texcoord;
             const auto& uv = set == 0 ? out.uv0 : out.uv1;
-            if (!uv.empty()) out.tangents = generate_tangents(out.positions, out.normals, uv, out.indices);
-            else m_out.warnings.push_back(where + ": normalTexture without TEXCOORD_" + std::to_string(set) + "; ignored");
+            if (!uv.empty()) {
+                GeneratedTangents g = generate_tangents(out.positions, out.normals, uv, out.indices);
+                append_copies(out, g.copies);
+                out.tangents = std::move(g.tangents);
+            } else m_out.warnings.push_back(where + ": normalTexture without TEXCOORD_" + std::to_string(set) + "; ignored");
         }
+    }
+
+    // The vertices a tangent split appended (gltf_tangents.hpp): every other attribute copied.
+    static void append_copies(TriangleMesh& out, const std::vector<std::uint32_t>& copies) {
+        auto copy = [&](auto& v) {
+            if (v.empty()) return;
+            for (const std::uint32_t i : copies) {
+                const auto value = v[i]; // by value: push_back may reallocate
+                v.push_back(value);
+            }
+        };
+        copy(out.positions);
+        copy(out.normals);
+        copy(out.uv0);
+        copy(out.uv1);
+        copy(out.colors);
     }
 
     static std::vector<std::uint32_t> triangulate(const std::vector<std::uint32_t>& idx, int mode) {

@@ -35,7 +35,7 @@ AuxLayers render_aux_layers(const SceneData& scene, const Camera& camera, const 
                     Rng rng(settings.seed, RngDomain::pixels, pixel * std::uint64_t(max_spp) + std::uint64_t(s));
                     const glm::vec2 j = pixel_jitter(rng, s, spp, jitter_pattern(settings.seed, pixel, 0));
                     const Ray ray = rays.ray(float(x) + j.x, float(y) + j.y);
-                    const Hit hit = scene.bvh->intersect(ray);
+                    const Hit hit = scene.bvh->intersect_camera(ray); // as render()'s camera rays
                     if (!hit.valid()) continue;
                     const Surface surf = make_surface(scene, ray, hit);
                     // The base colour as resolved at the hit (textures included): what denoisers call albedo.

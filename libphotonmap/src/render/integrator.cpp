@@ -326,7 +326,7 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
     {
         ScopedClock t(clock, ComponentClock::camera);
         medium = camera_media(ray.origin); // a camera inside a glass volume sees through its medium
-        hit = m_scene.bvh->intersect(ray);
+        hit = m_scene.bvh->intersect_camera(ray); // single-sided back faces culled (back_face_culling.hpp)
         if (!hit.valid()) {
             if (m_plan[Layer::emitted]) // h9b: the environment seen
                 out[Layer::emitted] = medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir);

@@ -56,10 +56,18 @@ namespace detail {
 namespace {
 
 Camera default_camera(const Bounds& b) {
-    // Look at the scene from +Z so that its bounding sphere fills the view.
+    // Look at the scene from +Z so that its bounding sphere fills the view. A
+    // scene flat in y (a floor, TwoSidedPlane) or in x would be seen edge-on
+    // from there, as a line: it is looked at from 45 degrees above (or from
+    // the side) instead, front still towards +Z.
     const float radius = std::max(0.5f * b.diagonal(), 1e-6f);
     const float yfov = 0.8f;
-    const glm::vec3 eye = b.center() + glm::vec3(0.0f, 0.0f, radius / std::sin(0.5f * yfov) * 1.05f);
+    const glm::vec3 extent = b.hi - b.lo;
+    constexpr float kFlat = 0.05f; // thinner than this fraction of the scene's width
+    glm::vec3 from(0.0f, 0.0f, 1.0f);
+    if (extent.y < kFlat * std::max(extent.x, extent.z)) from = glm::normalize(glm::vec3(0.0f, 1.0f, 1.0f));
+    else if (extent.x < kFlat * std::max(extent.y, extent.z)) from = glm::normalize(glm::vec3(1.0f, 0.0f, 1.0f));
+    const glm::vec3 eye = b.center() + from * (radius / std::sin(0.5f * yfov) * 1.05f);
     Camera c = Camera::look_at(eye, b.center(), glm::vec3(0, 1, 0), yfov);
     c.name = "default";
     return c;
