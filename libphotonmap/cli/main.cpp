@@ -26,6 +26,7 @@ int run_info(const pm::cli::InfoCommand& cmd) {
     pm::cli::print_scene(*scene);
     pm::cli::print_lights(*scene);
     pm::cli::print_materials(*scene);
+    pm::cli::print_textures(*scene);
     pm::cli::print_effects(scene->effects());
     return 0;
 }

@@ -38,6 +38,21 @@ void print_materials(const Scene& scene) {
     }
 }
 
+void print_textures(const Scene& scene) {
+    const std::vector<TextureInfo>& textures = scene.textures();
+    std::size_t texels = 0;
+    for (const TextureInfo& t : textures) texels += std::size_t(t.width) * std::size_t(t.height);
+    std::fprintf(stderr, "textures: %zu decoded, %.3g Mtexels\n", textures.size(), double(texels) * 1e-6);
+    static const char* const kChannels[] = {"?", "grey", "grey+alpha", "RGB", "RGBA"};
+    for (std::size_t i = 0; i < textures.size(); ++i) {
+        const TextureInfo& t = textures[i];
+        std::fprintf(stderr, "  %zu: textures[%d] images[%d]  %dx%d  %s %d-bit %s  %s\n", i, t.gltf_texture,
+                     t.gltf_image, t.width, t.height, t.format.c_str(), t.bits,
+                     kChannels[t.channels >= 1 && t.channels <= 4 ? t.channels : 0], t.srgb ? "sRGB" : "linear");
+        for (const std::string& u : t.used_by) std::fprintf(stderr, "      %s\n", u.c_str());
+    }
+}
+
 void print_effects(const Effects& fx) {
     auto line = [](const char* name, const EffectDecision& d) {
         std::fprintf(stderr, "  %-12s %-3s  %s\n", name, d.enabled ? "yes" : "no", d.reason.c_str());

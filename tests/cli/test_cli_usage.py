@@ -7,8 +7,11 @@ import re
 import signal
 import subprocess
 import time
+from pathlib import Path
 
-from conftest import CORNELL, EMPTY, TINY
+import pytest
+
+from conftest import CORNELL, EMPTY, REPO, TINY
 
 
 def test_render_help_describes_every_flag_the_parser_knows(run):
@@ -111,3 +114,20 @@ def test_info_lists_every_material(run):
     n = int(re.search(r"(\d+) materials", text).group(1))
     assert len(re.findall(r"^    d [\d.]+ [\d.]+ [\d.]+  s ", text, re.M)) == n
     assert len(re.findall(r"^    roughness [\d.]+", text, re.M)) == n
+
+
+def test_info_lists_textures_with_size_format_and_users(run):
+    # A Khronos sample model beside the checkout (skipped where the corpus is absent):
+    # one 256x256 PNG, read as sRGB by its one material's baseColorTexture.
+    box = REPO.parent / "shared" / "external" / "gltf-sample-assets" / "Models" / "BoxTextured" / "glTF-Binary" / "BoxTextured.glb"
+    if not box.exists():
+        box = Path("/work/shared/external/gltf-sample-assets/Models/BoxTextured/glTF-Binary/BoxTextured.glb")
+    if not box.exists():
+        pytest.skip("no gltf-sample-assets corpus")
+    r = run("info", box)
+    assert r.returncode == 0, r.stderr
+    assert "textures: 1 decoded" in r.stderr
+    assert re.search(r"^  0: textures\[0\] images\[0\]  256x256  PNG 8-bit RGB  sRGB$", r.stderr, re.M), r.stderr
+    assert re.search(r"^      material 0 'Texture' baseColorTexture \(TEXCOORD_0\)$", r.stderr, re.M), r.stderr
+    # An untextured scene says so.
+    assert "textures: 0 decoded" in run("info", CORNELL).stderr

@@ -20,4 +20,5 @@
 #include <photonmap/scene.hpp>
 #include <photonmap/settings.hpp>
 #include <photonmap/settings_io.hpp>
+#include <photonmap/texture_info.hpp>
 #include <photonmap/version.hpp>

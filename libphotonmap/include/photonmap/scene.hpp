@@ -7,6 +7,7 @@
 #include <photonmap/json_scan.hpp>
 #include <photonmap/light.hpp>
 #include <photonmap/material.hpp>
+#include <photonmap/texture_info.hpp>
 
 #include <glm/vec3.hpp>
 #include <cstddef>
@@ -73,6 +74,8 @@ public:
     Camera camera(std::size_t index = 0) const;
     const std::vector<Material>& materials() const;
     const std::vector<Light>& lights() const;
+    // The decoded textures (one per glTF texture and colour space), with their users.
+    const std::vector<TextureInfo>& textures() const;
     const Effects& effects() const;
     const Bounds& bounds() const;
     std::size_t triangle_count() const;

@@ -57,7 +57,15 @@ struct StbFree {
 };
 
 // RGBA in [0, 1] from PNG/JPEG bytes, or an empty vector with `why` set.
-std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int& w, int& h, std::string& why) {
+// What the bytes are, whatever the mimeType says (a bufferView image may have none).
+std::string image_format(const std::vector<unsigned char>& b) {
+    if (b.size() >= 4 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return "PNG";
+    if (b.size() >= 2 && b[0] == 0xFF && b[1] == 0xD8) return "JPEG";
+    return "image";
+}
+
+std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int& w, int& h, int& channels, int& bits,
+                              std::string& why) {
     if (bytes.empty()) {
         why = "no image data";
         return {};
@@ -72,13 +80,15 @@ std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int& w, i
         why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
         return {};
     }
+    channels = comp;
+    bits = stbi_is_16_bit_from_memory(bytes.data(), len) ? 16 : 8;
     if (w <= 0 || h <= 0 || (long long)w * h > kMaxTexels) {
         why = std::to_string(w) + "x" + std::to_string(h) + " texels is more than the limit of " +
               std::to_string(kMaxTexels);
         return {};
     }
     std::vector<glm::vec4> out(std::size_t(w) * std::size_t(h));
-    if (stbi_is_16_bit_from_memory(bytes.data(), len)) {
+    if (bits == 16) {
         std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(bytes.data(), len, &w, &h, &comp, 4));
         if (!px) {
             why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
@@ -142,14 +152,24 @@ int GltfTextures::decoded(int texture, bool srgb, const std::string& where) {
         m_out.warnings.push_back(iw + ": " + type + " is not decoded (PNG and JPEG are); factor only");
         return -1;
     }
-    int w = 0, h = 0;
+    int w = 0, h = 0, channels = 4, bits = 8;
     std::string why;
-    std::vector<glm::vec4> texels = decode(m_images[std::size_t(source)], w, h, why);
+    std::vector<glm::vec4> texels = decode(m_images[std::size_t(source)], w, h, channels, bits, why);
     if (texels.empty()) {
         m_out.warnings.push_back(iw + ": " + why + "; factor only");
         return -1;
     }
     m_out.textures.emplace_back(w, h, std::move(texels), srgb, sampler_of(m_model, tex.sampler));
+    TextureInfo info;
+    info.gltf_texture = texture;
+    info.gltf_image = source;
+    info.width = w;
+    info.height = h;
+    info.format = image_format(m_images[std::size_t(source)]);
+    info.bits = bits;
+    info.channels = channels;
+    info.srgb = srgb;
+    m_out.texture_info.push_back(std::move(info));
     slot = int(m_out.textures.size() - 1);
     return slot;
 }
@@ -172,6 +192,9 @@ TextureRef GltfTextures::ref(int texture, int texcoord, const void* extensions, 
                                  " is not supported (0 and 1 are); texture ignored");
         r.texture = -1;
     }
+    if (r.valid())
+        m_out.texture_info[std::size_t(r.texture)].used_by.push_back(where + " (TEXCOORD_" +
+                                                                    std::to_string(r.texcoord) + ")");
     return r;
 }
 

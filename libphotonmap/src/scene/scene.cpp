@@ -260,6 +260,7 @@ Camera Scene::camera(std::size_t index) const {
     return m_data->cameras[index];
 }
 const std::vector<Material>& Scene::materials() const { return m_data->materials; }
+const std::vector<TextureInfo>& Scene::textures() const { return m_data->texture_info; }
 const std::vector<Light>& Scene::lights() const { return m_data->lights; }
 const Effects& Scene::effects() const { return m_data->effects; }
 const Bounds& Scene::bounds() const { return m_data->bounds; }

@@ -48,6 +48,7 @@ struct SceneData {
     std::vector<Material> materials;
     std::vector<MaterialTextures> material_textures; // parallel to materials
     std::vector<Texture> textures;                   // decoded (texture, colour space) pairs
+    std::vector<TextureInfo> texture_info;           // parallel to textures: source, format, users
     std::vector<Light> lights;
     std::vector<AreaLightSampler> area_samplers; // parallel to lights (empty for non-area)
     std::vector<Camera> cameras;
