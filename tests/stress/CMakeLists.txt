@@ -23,8 +23,8 @@ target_compile_definitions(stress_tests PRIVATE PHOTONMAP_SCENES_DIR="${PROJECT_
 include(GoogleTest)
 # Tests are listed at configure time (gtest_add_tests scans the TEST macros) so
 # that a list-valued LABELS can be set, which gtest_discover_tests cannot do.
-# TIMEOUT turns a hang into a failure; the heavier cases also assert their own
-# time bound (pm::stress::Stopwatch).
+# TIMEOUT turns a hang into a failure; no test asserts its own run time (timings
+# belong in bench/, and a loaded machine made such bounds fail at random).
 gtest_add_tests(TARGET stress_tests TEST_LIST stress_cases)
 foreach(name IN LISTS stress_cases)
   if(name MATCHES "Slow\\.")

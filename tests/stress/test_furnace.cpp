@@ -62,7 +62,6 @@ FurnaceResult run(const pm::Scene& scene, float albedo, std::uint64_t photons, i
 TEST(Furnace, RadianceIsLeOverOneMinusAlbedo) {
     for (float albedo : {0.5f, 0.8f}) {
         SCOPED_TRACE("albedo " + std::to_string(albedo));
-        const pm::stress::Stopwatch clock;
         const auto scene = furnace(albedo);
         const double expected = kLe / (1.0 - albedo); // 2 and 5
         const FurnaceResult r = run(*scene, albedo, 60'000, 64, 1, 16);
@@ -72,7 +71,6 @@ TEST(Furnace, RadianceIsLeOverOneMinusAlbedo) {
         EXPECT_NEAR(r.gathered / expected, 1.0, 0.05) << "final-gathered image";
         EXPECT_NEAR(r.direct / (albedo * kLe), 1.0, 0.05) << "direct = a Le";
         EXPECT_NEAR(r.indirect / (albedo * albedo * expected), 1.0, 0.06) << "indirect = a^2 L";
-        EXPECT_LT(clock.seconds(), 60.0);
     }
 }
 

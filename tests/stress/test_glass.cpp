@@ -262,7 +262,6 @@ TEST(Glass, PhotonsTrappedByTotalInternalReflectionStopAtMaxDepth) {
     const auto scene = b.load();
     for (int max_depth : {16, 1000}) {
         SCOPED_TRACE("max_depth " + std::to_string(max_depth));
-        const pm::stress::Stopwatch clock;
         pm::PhotonSettings ps;
         // 2k photons: since the loader turns the builder's sphere the way its
         // normals face (it was wound inside out, so the glass was never entered
@@ -279,7 +278,6 @@ TEST(Glass, PhotonsTrappedByTotalInternalReflectionStopAtMaxDepth) {
         // Stored power is at most what a closed box of albedo 0.5 can hold.
         EXPECT_LT(pm::stress::stored_power(maps->data().global).x, phi / (1.0 - 0.5) * 1.03);
         for (const auto& p : maps->data().global) ASSERT_GT(glm::length(p.position), 1.5f) << "stored inside the glass";
-        EXPECT_LT(clock.seconds(), 30.0);
     }
 }
 

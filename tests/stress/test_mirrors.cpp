@@ -34,7 +34,6 @@ std::shared_ptr<const pm::Scene> mirror_furnace(float roughness, glm::vec3 eye, 
 } // namespace
 
 TEST(Mirrors, CorridorInTheFurnaceIsBoundedAndNeverBrighter) {
-    const pm::stress::Stopwatch clock;
     // Looking straight at a mirror: the centre ray bounces forever between the two.
     const auto scene = mirror_furnace(0.0f, {0.0f, 0.0f, 0.0f}, {1, 0, 0});
     pm::PhotonSettings ps;
@@ -71,7 +70,6 @@ TEST(Mirrors, CorridorInTheFurnaceIsBoundedAndNeverBrighter) {
         // cut off (0) rather than grown.
         EXPECT_LT(pm::stress::pixel(img, 12, 12), 1.12 * kFurnaceL);
     }
-    EXPECT_LT(clock.seconds(), 60.0);
 }
 
 TEST(Mirrors, GlossyCorridorStaysFinite) {
@@ -103,7 +101,6 @@ TEST(Mirrors, ClosedMirrorBoxEndsAtMaxDepth) {
         b.point_light({-0.2f, 0.3f, 0.1f}, glm::vec3(1.0f), 1.0f);
         b.camera({0.0f, 0.0f, 0.5f}, {0, 0, 0, 1}, 1.0f);
         const auto scene = b.load();
-        const pm::stress::Stopwatch clock;
         pm::PhotonSettings ps;
         ps.global_photons = 2'000;
         ps.caustic_photons = 2'000;
@@ -125,6 +122,5 @@ TEST(Mirrors, ClosedMirrorBoxEndsAtMaxDepth) {
         ASSERT_TRUE(pm::stress::frame_ok(f));
         if (!ball) EXPECT_EQ(pm::stress::max_value(f.layer(pm::Layer::combined)), 0.0);
         else EXPECT_GT(pm::stress::max_value(f.layer(pm::Layer::combined)), 0.0);
-        EXPECT_LT(clock.seconds(), 30.0);
     }
 }

@@ -57,7 +57,6 @@ TEST(PhotonMapEdges, KLargerThanThePhotonCount) {
 TEST(PhotonMapEdges, AllNearestPhotonsAtOnePoint) {
     // 100k photons stacked on one point: the kd-tree builds (no endless split),
     // and r = 0 is floored instead of dividing by zero.
-    const pm::stress::Stopwatch clock;
     std::vector<pm::detail::Photon> photons(100'000, photon_at({0.25f, 0.0f, -0.5f}, 1e-3f));
     const pm::detail::PhotonStore store(photons, 1, pm::detail::RngDomain::tests);
     for (auto filter : {pm::detail::EstimateFilter::box, pm::detail::EstimateFilter::cone}) {
@@ -90,7 +89,6 @@ TEST(PhotonMapEdges, AllNearestPhotonsAtOnePoint) {
     const pm::Frame f = render_small(*scene, *maps);
     ASSERT_TRUE(pm::stress::frame_ok(f));
     EXPECT_GT(pm::stress::max_value(f.layer(pm::Layer::photons)), 0.0);
-    EXPECT_LT(clock.seconds(), 30.0);
 }
 
 TEST(PhotonMapEdges, EmptyCausticMap) {

@@ -51,7 +51,6 @@ Measured measure(std::uint64_t photons, int global_k, int stride) {
 } // namespace
 
 TEST(PhotonMemorySlow, TenMillionPhotonsStayWithinTheDocumentedBytesPerPhoton) {
-    const pm::stress::Stopwatch clock;
     // The default settings (k = 64, irradiance at every 4th photon), at 1M.
     const Measured defaults = measure(1'000'000, pm::PhotonSettings{}.global_k, pm::PhotonSettings{}.irradiance_stride);
     EXPECT_LE(defaults.bytes_per_photon, kDocumentedBytesPerPhoton);
@@ -76,5 +75,4 @@ TEST(PhotonMemorySlow, TenMillionPhotonsStayWithinTheDocumentedBytesPerPhoton) {
     EXPECT_NEAR(pm::stress::stored_power(ten.maps->data().global).x / (phi / (1.0 - 0.01)), 1.0, 1e-3);
     EXPECT_LE(pm::stress::max_photon_power(ten.maps->data().global), float(phi / 1e7) * (1.0f + 1e-5f));
     EXPECT_TRUE(pm::stress::photons_ok(*ten.maps));
-    EXPECT_LT(clock.seconds(), 90.0);
 }

@@ -64,7 +64,6 @@ TEST(PointInSphere, CentredLightGivesUnitRadianceEverywhere) {
 }
 
 TEST(PointInSphere, OffCentreLightMatchesAnalyticIrradianceAtEveryPoint) {
-    const pm::stress::Stopwatch clock;
     const SphereCase c{{0.25f, -0.2f, 0.3f}, 2.0f};
     const auto scene = sphere_scene(c);
     // k = 256: a point estimate's noise is ~1 / sqrt(k) = 6%.
@@ -114,5 +113,4 @@ TEST(PointInSphere, OffCentreLightMatchesAnalyticIrradianceAtEveryPoint) {
             ind_expected += indirect;
         }
     EXPECT_NEAR(ind_sum / ind_expected, 1.0, 0.05) << "mean indirect";
-    EXPECT_LT(clock.seconds(), 60.0);
 }
