@@ -9,7 +9,7 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal) {
         std::vector<RecordSite> sites;
         sites.reserve(maps.global.size() / kGatherRecordStride + 1);
         for (std::size_t i = 0; i < maps.global.size(); i += kGatherRecordStride)
-            sites.push_back({maps.global.position(std::uint32_t(i)), maps.global.normal(std::uint32_t(i))});
+            sites.push_back({maps.global[i].position, maps.global[i].normal});
         maps.gather_cache = std::make_unique<RecordCache>(
             sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f});
     }
@@ -19,9 +19,11 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal) {
         const RenderSettings defaults;
         maps.caustic_cache_k = defaults.caustic_k;
         maps.caustic_cache_radius = defaults.caustic_radius;
+        std::vector<RecordSite> sites(maps.caustic.size());
+        for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = {maps.caustic[i].position, maps.caustic[i].normal};
         const float radius = float(defaults.caustic_radius) * scene_diagonal;
         maps.caustic_cache = std::make_unique<RecordCache>(
-            maps.caustic, RecordLookup{kCausticRecordBlend, radius, 0.8f, 0.95f});
+            sites, *maps.caustic_tree, RecordLookup{kCausticRecordBlend, radius, 0.8f, 0.95f});
     }
 }
 

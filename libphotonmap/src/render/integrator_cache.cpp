@@ -14,10 +14,10 @@
 namespace pm::detail {
 
 glm::vec3 Integrator::gather_record(std::uint32_t index) const {
-    const RecordSite site = m_maps.gather_cache->site(index);
+    const Photon& ph = m_maps.global[std::size_t(index) * kGatherRecordStride];
     Surface s;
-    s.p = site.position;
-    s.ng = s.ns = site.normal;
+    s.p = ph.position;
+    s.ng = s.ns = ph.normal;
     s.front = true;
     Rng rng(m_maps.settings.seed, RngDomain::gather_records, index);
     // A record knows only its point: its medium (a diffuse object inside glass) is found by a walk.
@@ -47,10 +47,10 @@ glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {
                         m_settings.caustic_radius == m_maps.caustic_cache_radius;
     if (!usable) return caustic_irradiance(s);
     const auto fill = [this](std::uint32_t i) {
-        const RecordSite site = m_maps.caustic_cache->site(i);
+        const Photon& ph = m_maps.caustic[i];
         Surface at;
-        at.p = site.position;
-        at.ng = at.ns = site.normal;
+        at.p = ph.position;
+        at.ng = at.ns = ph.normal;
         at.front = true;
         return caustic_irradiance(at);
     };
