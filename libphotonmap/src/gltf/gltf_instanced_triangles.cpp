@@ -1,5 +1,7 @@
 #include "gltf_instanced_triangles.hpp"
 
+#include "gltf_json_member.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <vector>
@@ -10,11 +12,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-const Json* member(const Json& obj, const char* key) {
-    if (!obj.is_object()) return nullptr;
-    const auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-}
+const Json* member(const Json& obj, const char* key) { return json_member(obj, key); }
 
 std::uint64_t count_of(const Json* accessors, const Json* index) {
     if (!accessors || !accessors->is_array() || !index || !index->is_number_unsigned() ||

@@ -1,5 +1,7 @@
 #include "gltf_model.hpp"
 
+#include "gltf_json_member.hpp"
+
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
@@ -13,11 +15,7 @@ namespace {
 
 using Json = nlohmann::json;
 
-const Json* member(const Json& obj, const char* key) {
-    if (!obj.is_object()) return nullptr;
-    const auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-}
+const Json* member(const Json& obj, const char* key) { return json_member(obj, key); }
 
 // Out-of-range numbers become `fallback`: the validator refused them already.
 int integer(const Json& obj, const char* key, int fallback) {
