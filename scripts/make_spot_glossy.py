@@ -105,11 +105,19 @@ def sphere(d, name, mat, center, radius, seg=64):
             n = [math.sin(th) * math.cos(ph), math.cos(th), math.sin(th) * math.sin(ph)]
             nrm.append(n)
             pos.append([center[i] + radius * n[i] for i in range(3)])
+    # Ring r + 1 lies below ring r and the angle ph turns from +X towards +Z, so
+    # (a, a + 1, c) is counter-clockwise seen from outside, the side NORMAL points
+    # to (glTF's front; the loader would otherwise turn each one with a warning).
+    # The rings at the poles are one point: their zero-area half of the quad is
+    # left out instead of being written for the loader to drop.
     for r in range(rings):
         for s in range(seg):
             a = r * (seg + 1) + s
             c = a + seg + 1
-            idx += [a, c, a + 1, a + 1, c, c + 1]
+            if r > 0:
+                idx += [a, a + 1, c]
+            if r < rings - 1:
+                idx += [a + 1, c + 1, c]
     d.mesh(name, pos, nrm, idx, mat)
 
 

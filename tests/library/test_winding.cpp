@@ -1,5 +1,5 @@
 // A mesh wound against its own NORMALs (an inside-out sphere, as the sphere
-// generators of scripts/make_spot_glossy.py write it) renders as the same mesh
+// generator of scripts/make_spot_glossy.py wrote it) renders as the same mesh
 // wound the normals' way: the loader turns such triangles round. Before, every
 // shading normal lay on the far side of its triangle, so make_surface shaded
 // the sphere flat (a rough copper highlight in facets, 0.87 RMSE in the
@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -58,4 +60,24 @@ TEST(Winding, TrianglesWoundAgainstTheirNormalsRenderAsTheNormalsSay) {
     EXPECT_LT(pm::rmse(sb, sa), 0.01 * mean + 1e-4) << "mean " << mean;
     EXPECT_LT(pm::rmse(b.layer(pm::Layer::combined), a.layer(pm::Layer::combined)),
               0.01 * pm::mean_rgb(a.layer(pm::Layer::combined)).x);
+}
+
+// The shipped scenes are the benchmark and reference scenes: each must say
+// with its winding what its NORMALs say, so that another renderer (one that
+// orients by the winding) sees the same scene, and the loader has nothing to
+// correct. The generators' spheres were wound inside out until they were fixed.
+TEST(Winding, EveryShippedSceneIsWoundTheWayItsNormalsPoint) {
+    std::vector<std::filesystem::path> scenes;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(PHOTONMAP_SCENES_DIR)) {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".gltf" || ext == ".glb")) scenes.push_back(e.path());
+    }
+    ASSERT_FALSE(scenes.empty()) << "no scene under " << PHOTONMAP_SCENES_DIR;
+    for (const auto& path : scenes) {
+        SCOPED_TRACE(path.string());
+        const auto scene = pm::Scene::load(path);
+        std::string warnings;
+        for (const std::string& w : scene->warnings()) warnings += "\n  " + w;
+        EXPECT_FALSE(warns_of_turned_triangles(*scene)) << warnings;
+    }
 }
