@@ -135,7 +135,7 @@ public:
                                  std::to_string(m_model.scenes.size()) + " scenes)");
             roots = m_model.scenes[std::size_t(s)].nodes;
             m_out.gltf_environment = at_element(index_path("scenes", std::size_t(s)) + ".extras.photonmap_environment",
-                                                [&] { return read_gltf_environment(m_model, s); }); // h9b: gltf_environment.hpp
+                                                [&] { return read_gltf_environment(m_model, s); }); // gltf_environment.hpp
         } else {
             // No scene: render every node that is nobody's child.
             std::vector<bool> is_child(m_model.nodes.size(), false);

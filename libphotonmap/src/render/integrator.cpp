@@ -31,7 +31,7 @@ constexpr float kRoughLobe = 0.4f;
 class ScopedClock {
 public:
     ScopedClock(ComponentClock& c, std::size_t slot) : m_clock(c), m_slot(slot) {
-        if (c.active) m_t0 = std::chrono::steady_clock::now(); // h10: sampled timers
+        if (c.active) m_t0 = std::chrono::steady_clock::now(); // sampled timers: 1 sample in 16 reads the clock
     }
     ~ScopedClock() {
         if (!m_clock.active) return;
@@ -98,7 +98,7 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
     for (std::size_t li = 0; li < m_scene.lights.size(); ++li) {
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
-        if (m_scene.lights[li].type == LightType::environment) { // h9b: environment_direct.hpp (MIS)
+        if (m_scene.lights[li].type == LightType::environment) { // environment_direct.hpp: importance-sampled, MIS with cosine samples
             // The diffuse lobe as its albedo / pi; glossy lobes meet the environment by BSDF
             // sampling, or, where nothing samples them (glossy_samples 0), as their albedo / pi too.
             // Inside an absorbing medium nothing reaches infinity (an unoccluded ray means an open volume).
@@ -181,7 +181,7 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, MediumStack med
 
 glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const {
     if (!m_plan[Layer::indirect] || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
-    // Irradiance (view-independent, so h10's world-space cache can hold it):
+    // Irradiance (view-independent, so the world-space record cache can hold it):
     // cosine-distributed rays, E = pi mean(L). The diffuse lobe's albedo at the
     // shading point turns it into radiance.
     const Frame3 frame(s.ns_facing());
@@ -201,7 +201,7 @@ glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, const Medium
 glm::vec3 Integrator::diffuse_radiance(const Surface& s, const GltfBsdf& bsdf, int depth, const MediumStack& medium,
                                        Rng& rng) const {
     const int rays = depth <= kBranchDepth ? m_settings.gather_rays : std::max(1, m_settings.gather_rays / 4);
-    const glm::vec3 e = cached_caustic_irradiance(s) + cached_gather_irradiance(s, rays, medium, rng); // h10 caches
+    const glm::vec3 e = cached_caustic_irradiance(s) + cached_gather_irradiance(s, rays, medium, rng);
     return bsdf.albedo().d * (1.0f / kPi) * e;
 }
 
@@ -257,7 +257,7 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
     const float q = survive(depth, beta_in, rng);
     if (!(q > 0.0f)) return glm::vec3(0.0f);
     const Hit hit = m_scene.bvh->intersect(ray);
-    if (!hit.valid()) // h9b: the environment, which nothing reaches from inside an absorbing medium
+    if (!hit.valid()) // the environment, which nothing reaches from inside an absorbing medium
         return m_plan[Layer::emitted] ? medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir) / q
                                       : glm::vec3(0.0f);
     const Surface s = make_surface(m_scene, ray, hit);
@@ -328,7 +328,7 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
         medium = camera_media(ray.origin); // a camera inside a glass volume sees through its medium
         hit = m_scene.bvh->intersect_camera(ray); // single-sided back faces culled (back_face_culling.hpp)
         if (!hit.valid()) {
-            if (m_plan[Layer::emitted]) // h9b: the environment seen
+            if (m_plan[Layer::emitted]) // the environment seen by this ray
                 out[Layer::emitted] = medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir);
             return out;
         }
@@ -352,12 +352,12 @@ LayerSample Integrator::sample(const Ray& ray, Rng& rng, ComponentClock& clock) 
     if (bsdf.has_diffuse()) {
         if (m_plan[Layer::caustic]) {
             ScopedClock t(clock, ComponentClock::slot(Layer::caustic));
-            out[Layer::caustic] = bsdf.albedo().d * (1.0f / kPi) * cached_caustic_irradiance(s); // h10 cache
+            out[Layer::caustic] = bsdf.albedo().d * (1.0f / kPi) * cached_caustic_irradiance(s);
         }
         if (m_plan[Layer::indirect]) {
             ScopedClock t(clock, ComponentClock::slot(Layer::indirect));
             out[Layer::indirect] = bsdf.albedo().d * (1.0f / kPi) *
-                           cached_gather_irradiance(s, m_settings.gather_rays, medium, rng); // h10 cache
+                           cached_gather_irradiance(s, m_settings.gather_rays, medium, rng);
         }
     }
     if (m_plan[Layer::specular]) {

@@ -53,7 +53,7 @@ struct LayerSample {
 // What the render plan runs; a layer not planned costs nothing.
 struct RenderPlan {
     std::array<bool, kLayerCount> layers{};
-    bool record_caches = false; // h10 cache: read/fill the maps' world-space caches (src/cache/)
+    bool record_caches = false; // read/fill the maps' world-space caches (src/cache/)
     bool operator[](Layer l) const { return layers[std::size_t(l)]; }
     void plan(Layer l, bool on = true) { layers[std::size_t(l)] = on; }
 };
@@ -115,7 +115,7 @@ private:
     // Emitted radiance towards the ray, MIS-weighted when a BSDF sample found it.
     glm::vec3 emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const;
 
-    // h10 cache (integrator_cache.cpp): I3 and I4 through the maps' world-space
+    // integrator_cache.cpp: I3 and I4 through the maps' world-space
     // record caches when the plan allows, else the per-sample estimates above.
     glm::vec3 cached_caustic_irradiance(const Surface& s) const;
     glm::vec3 cached_gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const;

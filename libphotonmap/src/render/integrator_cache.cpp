@@ -1,4 +1,4 @@
-// h10 cache: the integrator's side of the world-space record caches
+// The integrator's side of the world-space record caches
 // (src/cache/). A camera sample blends cached records instead of estimating
 // I3 and gathering I4 itself; a missing record is filled here from its index
 // and the maps alone, so frames never depend on which frames came before.
