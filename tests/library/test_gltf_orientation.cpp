@@ -261,7 +261,8 @@ TEST(GltfOrientation, DefaultCameraSeesAFlatHorizontalSceneFromAbove) {
     const auto scene = b.load();
     const pm::Camera cam = scene->camera(0);
     EXPECT_LT(cam.forward.y, -0.5f) << "looks down on the plane";
-    const pm::Image& img = render(*scene).layer(pm::Layer::combined);
+    const pm::Frame frame = render(*scene);
+    const pm::Image& img = frame.layer(pm::Layer::combined);
     int lit = 0;
     for (int y = 0; y < kRes; ++y)
         for (int x = 0; x < kRes; ++x) lit += pixel(img, x, y).x > 0.5f;
