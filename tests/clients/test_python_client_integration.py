@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from conftest import REPO, SMALL_FRAME, SMALL_PHOTONS, make_glb
-from photonmap_client import (BadRequest, Conflict, InvalidScene, NotFound, UnsupportedMediaType,
+from photonmap_client import (LAYERS, BadRequest, Conflict, InvalidScene, NotFound, UnsupportedMediaType,
                               orbit_poses)
 from photonmap_client.cli import png_size
 
@@ -41,6 +41,13 @@ def test_ready_scene_resource(ready_scene):
     assert s["effects"]["caustics"]["enabled"] is True
     assert s["triangles"] > 0 and s["cameras"] >= 1
     assert s["photons"]["global_emitted"] > 0
+
+
+def test_client_layer_names_are_the_servers(ready_scene):
+    # The client checks --layer before sending; its tuple is a copy of the
+    # library's kLayers table, which the scene resource carries: they must
+    # not drift apart.
+    assert tuple(layer["name"] for layer in ready_scene["layers"]) == LAYERS
 
 
 def test_upload_is_idempotent(client, scene_path, ready_scene):

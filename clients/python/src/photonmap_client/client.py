@@ -32,6 +32,8 @@ TONE_CURVES = ("clip", "aces")
 #: RenderSettings field names accepted by the frame routes.
 RENDER_SETTINGS = ("width", "height", "spp", "gather_rays", "area_samples", "caustic_k",
                    "caustic_radius", "glossy_samples", "max_specular_depth", "seed")
+# The names of the library's kLayers table (the scene resource's "layers"),
+# so --layer fails before a request; a service test keeps them equal.
 LAYERS = ("combined", "direct", "specular", "caustic", "indirect", "emitted", "photons")
 
 
