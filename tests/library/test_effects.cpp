@@ -107,9 +107,14 @@ TEST(Effects, MirrorOnlyRoomBuildsNoGlobalMap) {
     const auto scene = b.load();
     EXPECT_FALSE(scene->effects().diffuse.enabled);
     EXPECT_EQ(scene->effects().diffuse.reason, "no diffuse surface");
+    // Mirrors lit directly, but nothing diffuse to hold a caustic photon.
+    EXPECT_FALSE(scene->effects().caustics.enabled);
+    EXPECT_EQ(scene->effects().caustics.reason, "no diffuse surface to receive caustics");
     const auto maps = pm::PhotonMaps::build(*scene, small_settings());
     EXPECT_FALSE(maps->stats().global_built);
     EXPECT_EQ(maps->stats().global_emitted, 0u);
+    EXPECT_FALSE(maps->stats().caustic_built);
+    EXPECT_EQ(maps->stats().caustic_emitted, 0u);
     const pm::Frame f = pm::render(*scene, *maps, scene->camera(0), small_frame());
     EXPECT_FALSE(f.has(pm::Layer::indirect));
     EXPECT_FALSE(f.has(pm::Layer::photons));

@@ -120,7 +120,10 @@ Effects analyse_effects(const SceneData& scene) {
         fx.light_reaches_scene = reaches ? yes("light reaches the geometry")
                                          : no("no light reaches any geometry (every light faces away)");
         if (reaches) {
+            // Caustic photons are stored only where they land on a diffuse lobe:
+            // without one, a caustic map would always come out empty.
             if (!any_specular) fx.caustics = no("no specular or transmissive surface");
+            else if (!any_diffuse) fx.caustics = no("no diffuse surface to receive caustics");
             else if (pr.specular_first || lights_see_meshes(scene, [](const Material& m) { return m.is_specular(); }))
                 fx.caustics = yes("specular or transmissive surface lit directly by a light");
             else fx.caustics = no("no light reaches a specular or transmissive surface directly");
