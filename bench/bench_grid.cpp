@@ -40,8 +40,9 @@ std::vector<Config> full_grid() {
                   [](Config& c, double v) { c.render.caustic_radius = v; });
     sweep<int>(g, "gather_rays", {1, 2, 8}, [](Config& c, int v) { c.render.gather_rays = v; });
     sweep<int>(g, "spp", {1, 4, 36}, [](Config& c, int v) { c.render.spp = v; });
-    // The joint ladder: photons, samples and gather rays grow together. Rungs
-    // 2, 4 and 6 are the presets preview, default and final.
+    // The joint ladder: photons, samples and gather rays grow together (spp is
+    // the first pass; max_spp and adaptive_error keep the library's defaults).
+    // The presets are no longer rungs of it: they are the "quality" sweep below.
     struct Rung { std::uint64_t g, c; int spp, gather; };
     const Rung ladder[] = {{20'000, 100'000, 1, 1},     {50'000, 300'000, 4, 1},   {50'000, 500'000, 4, 2},
                            {100'000, 1'000'000, 9, 2},  {200'000, 2'000'000, 16, 4}, {300'000, 3'000'000, 25, 4},

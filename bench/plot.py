@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Plots for the accuracy-vs-time benchmark: reads <dir>/cornell-glass.csv and
 writes error_vs_time.png, error_vs_photons.png, phase_breakdown.png and a
-markdown summary (pareto.md) into the same directory."""
+markdown summary (pareto.md) into the same directory. Mitsuba 3's curve is the
+one measured on this machine by bench/run_side_by_side.sh
+(<dir>/side-by-side/cornell-glass.csv), when that file is there."""
 import csv
 import statistics
 import sys
@@ -13,17 +15,21 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-# Independent renderers at equal time on this machine kind (scenes/README.md).
-PEERS = {
-    "Mitsuba 3 path tracer": [(5, 0.126), (15, 0.075), (60, 0.035)],
-    "LuxCore path tracer": [(5, 0.213), (15, 0.119), (60, 0.056)],
-    "LuxCore path + PhotonGI": [(5, 0.131), (15, 0.078), (60, 0.037)],
-}
-
-
 THREADS = 2
-# The quality presets are these ladder rungs (libphotonmap/src/settings/quality.cpp).
-PRESETS = {"preview": "ladder=2", "default": "ladder=4", "final": "ladder=6"}
+# The quality presets as pm::apply_quality sets them (adaptive sampling; no longer
+# rungs of the ladder since issue 10's retuning): bench_grid's "quality" sweep.
+PRESETS = {"preview": "quality=preview", "default": "quality=default", "final": "quality=final"}
+# The one-knob sweeps vary the library's defaults, which are the default preset.
+DEFAULTS = "quality=default"
+
+
+def mitsuba_curve(out):
+    """(CPU s / 2, RMSE) of Mitsuba 3 on cornell-glass from the side-by-side run, or []."""
+    path = out / "side-by-side" / "cornell-glass.csv"
+    if not path.exists():
+        return []
+    return sorted((float(r["cpu_s"]) / THREADS, float(r["rmse"])) for r in csv.DictReader(open(path))
+                  if r["renderer"] == "mitsuba3")
 
 
 def load(path):
@@ -94,8 +100,10 @@ def main(out_dir):
     ax.plot([p[0] for p in front], [p[1] for p in front], "k-", lw=2, label="photonmap Pareto front (cold)")
     cached = pareto([(mean(rs, "t_render"), mean(rs, "rmse"), n) for n, rs in groups.items()])
     ax.plot([p[0] for p in cached], [p[1] for p in cached], "k--", lw=1.5, label="Pareto front, cached re-render")
-    for name, pts in PEERS.items():
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], "s:", ms=7, label=name)
+    peer = mitsuba_curve(out)
+    if peer:
+        ax.plot([p[0] for p in peer], [p[1] for p in peer], "s:", ms=7,
+                label="Mitsuba 3 path tracer (bench/run_side_by_side.sh, CPU s / 2)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("time on 2 cores, s (CPU s / 2; 512x512)")
@@ -113,8 +121,8 @@ def main(out_dir):
         (axes[1], "global_photons", "global_photons", None, "indirect: walls vs global photons"),
     ):
         rs_list = [rs for rs in groups.values() if rs[0]["sweep"] == sweep]
-        if "ladder=4" in groups:  # the default settings: the sweeps' centre point
-            rs_list.append(groups["ladder=4"])
+        if DEFAULTS in groups:  # the default settings: the sweeps' centre point
+            rs_list.append(groups[DEFAULTS])
         rs_list.sort(key=lambda rs: rs[0][key])
         xs = [rs[0][key] for rs in rs_list]
         if region:
@@ -137,7 +145,7 @@ def main(out_dir):
     # 3. time by phase, stacked, for the ladder and the presets
     phases = ["t_load", "t_global_trace", "t_global_kd", "t_irradiance", "t_caustic_trace", "t_caustic_kd",
               "t_camera", "t_direct", "t_specular", "t_caustic", "t_indirect", "t_photons_view"]
-    names = [n for n, rs in groups.items() if rs[0]["sweep"] == "ladder"]
+    names = [n for n, rs in groups.items() if rs[0]["sweep"] in ("ladder", "quality")]
     fig, ax = plt.subplots(figsize=(10, 5))
     bottom = [0.0] * len(names)
     for ph in phases:
@@ -145,7 +153,7 @@ def main(out_dir):
         ax.bar(names, vals, bottom=bottom, label=ph[2:])
         bottom = [b + v for b, v in zip(bottom, vals)]
     ax.set_ylabel("seconds")
-    ax.set_title("Time by phase (cold build + render)")
+    ax.set_title("Time by phase (cold build + render; CPU s / 2)")
     ax.legend(fontsize=7, ncol=3)
     plt.setp(ax.get_xticklabels(), rotation=30, ha="right", fontsize=8)
     fig.tight_layout()
@@ -179,12 +187,13 @@ def main(out_dir):
 
     # Summary table
     with open(out / "pareto.md", "w") as f:
-        f.write("| config | cold s | cached re-render s | RMSE (mean ± sd) | caustic RMSE |\n|---|---|---|---|---|\n")
+        f.write("| config | cold s | render alone s | RMSE (mean ± sd over seeds) | caustic RMSE |\n|---|---|---|---|---|\n")
         for t, e, n in front:
             rs = groups[n]
-            f.write(f"| {n} | {t:.1f} | {mean(rs, 't_render'):.1f} | {e:.4f} ± {spread(rs, 'rmse'):.4f} | "
+            sd = f" ± {spread(rs, 'rmse'):.4f}" if len(rs) > 1 else " (1 seed)"
+            f.write(f"| {n} | {t:.1f} | {mean(rs, 't_render'):.1f} | {e:.4f}{sd} | "
                     f"{mean(rs, 'rmse_caustic'):.3f} |\n")
-        f.write("\n| preset | cold s | cached s | RMSE (mean ± sd) | seeds |\n|---|---|---|---|---|\n")
+        f.write("\n| preset | cold s | render alone s | RMSE (mean ± sd) | seeds |\n|---|---|---|---|---|\n")
         for preset, rung in PRESETS.items():
             rs = groups.get(rung)
             if rs:
@@ -198,12 +207,12 @@ def main(out_dir):
             for n, rs in eg.items():
                 f.write(f"| {n} | {mean(rs, 'cpu_build') / THREADS:.2f} | {mean(rs, 't_render'):.2f} | "
                         f"{mean(rs, 't_cold_total'):.2f} |\n")
-    # One-knob sweeps around the defaults (ladder=4)
+    # One-knob sweeps around the defaults (the default preset)
     with open(out / "sweeps.md", "w") as f:
         f.write("| knob = value | cold s | RMSE | caustic RMSE | back wall RMSE | floor RMSE |\n"
                 "|---|---|---|---|---|---|\n")
-        d = groups.get("ladder=4")
-        rows_out = [("defaults (ladder=4)", d)] if d else []
+        d = groups.get(DEFAULTS)
+        rows_out = [(f"defaults ({DEFAULTS})", d)] if d else []
         rows_out += sorted(((n, rs) for n, rs in groups.items() if rs[0]["sweep"] not in ("ladder", "quality")),
                            key=lambda x: (x[1][0]["sweep"], x[1][0]["value"]))
         for n, rs in rows_out:

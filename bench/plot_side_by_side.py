@@ -21,9 +21,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 THREADS = 2
 PRESETS = {"quality=preview": "preview", "quality=default": "default", "quality=final": "final"}
-# Regions of cornell-plastic held to its reference (scenes/cornell-plastic/README.md):
-# the ones where Mitsuba's dielectric model choice moves the region mean by < 1 %.
-HELD = {"cornell-plastic": ["copper_sphere", "copper_highlight", "matte_sphere", "floor_front"]}
+# Regions of cornell-plastic held to its reference (scenes/cornell-plastic/README.md's
+# table; CornellPlasticReference holds the same six): the ones where Mitsuba's dielectric
+# model choice moves the region mean by < 1 %. Not held: floor_front (seen at ~75 deg,
+# 1.15 %) and copper_highlight (1.57 %). Until 19 Dec this list named copper_sphere,
+# matte_sphere and the two unheld regions, leaving out the four walls.
+HELD = {"cornell-plastic": ["back_wall", "left_wall_red", "right_wall_green", "ceiling", "copper_sphere",
+                            "matte_sphere"]}
 
 
 def load(path):
@@ -41,8 +45,6 @@ def held_rmse(scene, row):
     se = n = 0.0
     for name in HELD[scene]:
         x0, y0, x1, y1 = regs[name]
-        if name == "copper_highlight":  # inside copper_sphere's rectangle: counted there
-            continue
         px = (x1 - x0) * (y1 - y0)
         se += row[f"rmse_{name}"] ** 2 * px
         n += px
@@ -88,10 +90,12 @@ def main(out_dir):
                 ax.annotate(PRESETS[r["config"]], (r["cpu_s"] / THREADS, r["rmse"]), textcoords="offset points",
                             xytext=(5, 5), fontsize=8)
         if scene in HELD:
-            for rs, style, name in ((pm, "o--", "photonmap, held regions"), (mi, "s--", "Mitsuba 3, held regions")):
+            for rs, style, name in (([r for r in pm if r["config"] not in PRESETS], "o--", "photonmap (ladder), held regions"),
+                                    ([r for r in pm if r["config"] in PRESETS], "D", "photonmap (presets), held regions"),
+                                    (mi, "s--", "Mitsuba 3, held regions")):
                 rs = sorted(rs, key=lambda r: r["cpu_s"])
                 ax.plot([r["cpu_s"] / THREADS for r in rs], [held_rmse(scene, r) for r in rs], style, alpha=0.7,
-                        label=name)
+                        mfc="none" if style == "D" else None, label=name)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("time on 2 cores, s (CPU s / 2; hollow: wall clock); 512x512")
