@@ -8,6 +8,7 @@ add_executable(library_tests
   test_effects.cpp
   test_gltf_bsdf.cpp
   test_gltf_orientation.cpp
+  test_glossy_environment_mis.cpp
   test_glossy_mis.cpp
   test_json_scan.cpp
   test_energy.cpp

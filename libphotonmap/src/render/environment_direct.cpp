@@ -5,6 +5,7 @@
 #include "../scene/light_sampling.hpp"
 
 #include <glm/geometric.hpp>
+#include <algorithm>
 #include <cmath>
 
 namespace pm::detail {
@@ -40,6 +41,46 @@ glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, cons
         e += l * kPi * (use_light ? power_heuristic(pdf_c, env.pdf(wi)) : 1.0f);
     }
     return e / float(rounds);
+}
+
+float environment_light_pdf(const SceneData& scene, const glm::vec3& wi, const glm::vec3& ns) {
+    const EnvironmentMap& env = *scene.environment;
+    if (!env.is_constant()) return env.pdf(wi);
+    return std::max(0.0f, glm::dot(wi, ns)) / kPi;
+}
+
+glm::vec3 environment_glossy(const SceneData& scene, std::size_t light, const Surface& s, const GltfBsdf& bsdf,
+                             int rounds, float bsdf_count, bool mis, Rng& rng) {
+    const EnvironmentMap& env = *scene.environment;
+    const glm::vec3 ng = s.ng_facing(), ns = s.ns_facing();
+    const glm::vec3 origin = offset_ray_origin(s.p, ng);
+    const Frame3 frame(ns);
+    rounds = std::max(1, rounds);
+    glm::vec3 sum(0.0f);
+    for (int i = 0; i < rounds; ++i) {
+        const glm::vec2 u = stratify(i, rounds, {rng.uniform(), rng.uniform()});
+        glm::vec3 wi, l_over_pdf;
+        float pdf;
+        if (env.is_constant()) {
+            const glm::vec3 local = square_to_cosine_hemisphere(u);
+            wi = glm::normalize(frame.to_world(local));
+            pdf = local.z / kPi;
+            if (!(pdf > 0.0f)) continue;
+            l_over_pdf = env.radiance(wi) / pdf;
+        } else {
+            const DirectSample ds = sample_direct(scene, light, s.p, {u.x, u.y, 0.0f});
+            wi = ds.wi;
+            pdf = ds.pdf;
+            l_over_pdf = ds.irradiance;
+        }
+        if (!(pdf > 0.0f) || glm::dot(wi, ng) <= 0.0f || !(l_over_pdf.x + l_over_pdf.y + l_over_pdf.z > 0.0f)) continue;
+        glm::vec3 f = bsdf.eval_glossy(wi); // f cos
+        if (!(f.x + f.y + f.z > 0.0f)) continue;
+        if (scene.bvh->occluded(origin, wi, INFINITY)) continue;
+        if (mis) f *= power_heuristic(float(rounds), pdf, bsdf_count, bsdf.pdf_glossy(wi));
+        sum += f * l_over_pdf;
+    }
+    return sum / float(rounds);
 }
 
 } // namespace pm::detail

@@ -69,6 +69,17 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
         if (scene.lights[i].type == LightType::area) m_light_of_mesh[scene.lights[i].mesh] = int(i);
 }
 
+float Integrator::escaped_weight(const Ray& ray, const RayOrigin& origin) const {
+    // Found by sampling a glossy lobe: direct_light() sampled the environment there too.
+    if (!(origin.bsdf_pdf > 0.0f) || !m_scene.environment || !m_plan[Layer::direct] ||
+        m_options.glossy == GlossyStrategy::bsdf ||
+        !environment_glossy_wanted(*m_scene.environment, origin.lobe_roughness))
+        return 1.0f;
+    if (m_options.glossy == GlossyStrategy::light) return 0.0f;
+    return power_heuristic(origin.bsdf_count, origin.bsdf_pdf, origin.light_count,
+                           environment_light_pdf(m_scene, ray.dir, origin.normal));
+}
+
 glm::vec3 Integrator::emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const {
     const ShadingParams& p = s.params;
     if (!m_plan[Layer::emitted] || !any_positive(p.emission)) return glm::vec3(0.0f);
@@ -99,16 +110,21 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
         if (m_scene.lights[li].type == LightType::environment) { // environment_direct.hpp: importance-sampled, MIS with cosine samples
-            // The diffuse lobe as its albedo / pi; glossy lobes meet the environment by BSDF
-            // sampling, or, where nothing samples them (glossy_samples 0), as their albedo / pi too.
+            // The diffuse lobe as its albedo / pi; a sampled glossy lobe by next-event estimation
+            // weighed against its BSDF samples (which weigh themselves in radiance()'s miss), one
+            // nothing samples (glossy_samples 0) as its albedo / pi too.
             // Inside an absorbing medium nothing reaches infinity (an unoccluded ray means an open volume).
             const bool glossy_here = want_glossy && glossy_samples == 0;
+            const glm::vec3 t_inf = medium.transmittance(INFINITY);
             if (want_diffuse || glossy_here) {
-                const glm::vec3 e = (1.0f / kPi) * medium.transmittance(INFINITY) *
-                                    environment_irradiance(m_scene, li, s, area_samples, rng);
+                const glm::vec3 e = (1.0f / kPi) * t_inf * environment_irradiance(m_scene, li, s, area_samples, rng);
                 if (want_diffuse) out.diffuse += bsdf.albedo().d * e;
                 if (glossy_here) out.glossy += bsdf.albedo().s * e;
             }
+            if (want_glossy && glossy_samples > 0 && any_positive(t_inf) &&
+                environment_glossy_wanted(*m_scene.environment, bsdf.roughness()))
+                out.glossy += t_inf * environment_glossy(m_scene, li, s, bsdf, area_samples, float(glossy_samples),
+                                                         m_options.glossy == GlossyStrategy::mis, rng);
             continue;
         }
         Direct sum;
@@ -221,7 +237,7 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, 
         const int n = glossy_samples;
         const int area = depth == 0 ? m_settings.area_samples : 1;
         glm::vec3 sum = glossy_direct * float(n);
-        const RayOrigin origin{0.0f, float(n), float(area), s.p};
+        const RayOrigin origin{0.0f, float(n), float(area), s.p, s.ns_facing()};
         for (int i = 0; i < n; ++i) {
             const BsdfSample smp = bsdf.sample_specular({rng.uniform(), rng.uniform()}, rng.uniform());
             if (!smp.ok) continue;
@@ -258,7 +274,8 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
     if (!(q > 0.0f)) return glm::vec3(0.0f);
     const Hit hit = m_scene.bvh->intersect(ray);
     if (!hit.valid()) // the environment, which nothing reaches from inside an absorbing medium
-        return m_plan[Layer::emitted] ? medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir) / q
+        return m_plan[Layer::emitted] ? medium.transmittance(INFINITY) * environment_radiance(m_scene, ray.dir) *
+                                            escaped_weight(ray, origin) / q
                                       : glm::vec3(0.0f);
     const Surface s = make_surface(m_scene, ray, hit);
     const glm::vec3 tr = medium.transmittance(hit.t);

@@ -64,6 +64,7 @@ struct RayOrigin {
     float bsdf_count = 1.0f; // BSDF samples taken at the vertex
     float light_count = 1.0f; // light samples per area light taken there
     glm::vec3 from{0.0f};    // the vertex
+    glm::vec3 normal{0.0f};  // its shading normal, facing the viewer: the environment's cosine samples' frame
     float lobe_roughness = 0.0f; // roughness of the glossy lobe that sampled the ray; 0: camera or delta lobe
 };
 
@@ -114,6 +115,8 @@ private:
                                 const glm::vec3& glossy_direct) const;
     // Emitted radiance towards the ray, MIS-weighted when a BSDF sample found it.
     glm::vec3 emitted(const Surface& s, const Ray& ray, const Hit& hit, const RayOrigin& origin) const;
+    // MIS weight of the environment seen by a ray that escaped (1 unless a glossy lobe sampled it).
+    float escaped_weight(const Ray& ray, const RayOrigin& origin) const;
 
     // integrator_cache.cpp: I3 and I4 through the maps' world-space
     // record caches when the plan allows, else the per-sample estimates above.
