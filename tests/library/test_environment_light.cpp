@@ -278,3 +278,37 @@ TEST(EnvironmentLight, ImageNamedByTheGltfSceneExtras) {
     const auto over = load(options_with(pm::Environment::constant(glm::vec3(3.0f))));
     EXPECT_EQ(over->lights()[0].intensity, glm::vec3(3.0f));
 }
+
+// A bad environment named by the glTF is refused with the exact member in
+// where().element, down to the array entry or the bufferView whose bytes are
+// no image.
+TEST(EnvironmentLight, BadGltfEnvironmentNamesTheMember) {
+    pm::test::GltfBuilder b;
+    b.quad({-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, b.diffuse(glm::vec3(0.5f)));
+    auto element_of = [&](nlohmann::json environment, const nlohmann::json& extra_view) {
+        nlohmann::json doc = nlohmann::json::parse(b.json());
+        if (!extra_view.is_null()) {
+            // "not an image" as a data URI (base64 of the 12 bytes).
+            doc["buffers"].push_back({{"byteLength", 12}, {"uri", "data:application/octet-stream;base64,bm90IGFuIGltYWdl"}});
+            doc["bufferViews"].push_back(extra_view);
+            environment["bufferView"] = doc["bufferViews"].size() - 1;
+        }
+        doc["scenes"][0]["extras"] = {{"photonmap_environment", environment}};
+        const std::string text = doc.dump();
+        try {
+            pm::Scene::load_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()},
+                                        options_with(std::nullopt));
+        } catch (const pm::SceneError& e) {
+            EXPECT_NE(std::string(e.what()).find(e.where().element), std::string::npos) << e.what();
+            return e.where().element;
+        }
+        return std::string("(loaded)");
+    };
+    const std::string env = "scenes[0].extras.photonmap_environment";
+    EXPECT_EQ(element_of({{"radiance", {1.0, -2.0, 1.0}}}, nullptr), env + ".radiance[1]");
+    EXPECT_EQ(element_of({{"radiance", {1.0, 1.0}}}, nullptr), env + ".radiance");
+    EXPECT_EQ(element_of({{"bufferView", 7}}, nullptr), env + ".bufferView");
+    EXPECT_EQ(element_of("sky", nullptr), env);
+    nlohmann::json not_an_image = nlohmann::json::object();
+    EXPECT_EQ(element_of(not_an_image, {{"buffer", 1}, {"byteLength", 12}}), env + ".bufferView");
+}

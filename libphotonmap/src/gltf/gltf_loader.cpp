@@ -134,8 +134,11 @@ public:
                 fail("scene", "scene " + std::to_string(s) + " out of range (" +
                                  std::to_string(m_model.scenes.size()) + " scenes)");
             roots = m_model.scenes[std::size_t(s)].nodes;
-            m_out.gltf_environment = at_element(index_path("scenes", std::size_t(s)) + ".extras.photonmap_environment",
+            m_out.gltf_environment_element = index_path("scenes", std::size_t(s)) + ".extras.photonmap_environment";
+            m_out.gltf_environment = at_element(m_out.gltf_environment_element,
                                                 [&] { return read_gltf_environment(m_model, s); }); // gltf_environment.hpp
+            if (m_out.gltf_environment && m_out.gltf_environment->has_image())
+                m_out.gltf_environment_element += ".bufferView";
         } else {
             // No scene: render every node that is nobody's child.
             std::vector<bool> is_child(m_model.nodes.size(), false);

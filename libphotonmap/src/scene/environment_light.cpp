@@ -23,17 +23,20 @@ std::string describe(const glm::vec3& v) {
     return o.str();
 }
 
-std::shared_ptr<const EnvironmentMap> make_map(const Environment& env, const std::string& source) {
+// element: where the environment was named (the glTF's extras member, or the load options).
+std::shared_ptr<const EnvironmentMap> make_map(const Environment& env, const std::string& source,
+                                               const std::string& element) {
     for (int c = 0; c < 3; ++c)
         if (!std::isfinite(env.radiance[c]) || env.radiance[c] < 0.0f)
-            throw SceneError(source + ": environment radiance must be finite and >= 0, got " + describe(env.radiance));
+            throw SceneError(source + ": environment radiance must be finite and >= 0, got " + describe(env.radiance),
+                             ErrorLocation{source, element});
     if (!env.has_image()) return std::make_shared<const EnvironmentMap>(env.radiance);
     const std::string name = env.image_file.empty() ? source + " (embedded environment image)" : env.image_file.string();
     try {
         const std::vector<unsigned char> bytes = env.image_file.empty() ? env.image_bytes : read_file(env.image_file);
         return std::make_shared<const EnvironmentMap>(decode_hdr_image(bytes, name), env.radiance, name);
     } catch (const ImageError& e) {
-        throw SceneError(std::string("environment image ") + e.what());
+        throw SceneError(std::string("environment image ") + e.what() + " (" + element + ")", ErrorLocation{source, element});
     }
 }
 
@@ -41,8 +44,9 @@ std::shared_ptr<const EnvironmentMap> make_map(const Environment& env, const std
 
 void attach_environment(SceneData& d, const LoadOptions& options) {
     d.allow_default_light = options.default_light;
-    if (options.environment) d.environment = make_map(*options.environment, options.source_name);
-    else if (d.gltf_environment) d.environment = make_map(*d.gltf_environment, options.source_name);
+    if (options.environment) d.environment = make_map(*options.environment, options.source_name, "LoadOptions::environment");
+    else if (d.gltf_environment)
+        d.environment = make_map(*d.gltf_environment, options.source_name, d.gltf_environment_element);
 }
 
 void add_environment_light(SceneData& d) {

@@ -55,6 +55,7 @@ struct SceneData {
     // Environment light (at most one, also listed in lights): from the load
     // options, else from the glTF (gltf_environment), else the default light.
     std::optional<Environment> gltf_environment;        // named by the glTF's scene extras
+    std::string gltf_environment_element;               // its JSON path, for errors in its image
     std::shared_ptr<const EnvironmentMap> environment;
     bool allow_default_light = true;                     // LoadOptions::default_light
     bool default_light = false;                          // the default light was added
