@@ -9,10 +9,8 @@
 // under a constant sky keeps its own samples alone (environment_direct.hpp).
 #include "../support/gltf_builder.hpp"
 #include "../support/hdr_images.hpp"
+#include "../support/strategy_comparison.hpp"
 #include "render/environment_direct.hpp"
-#include "render/integrator.hpp"
-#include <photonmap/photon_maps.hpp>
-#include <photonmap/scene.hpp>
 
 #include <gtest/gtest.h>
 
@@ -23,10 +21,6 @@
 using namespace pm::detail;
 
 namespace {
-
-struct Moments {
-    double mean = 0.0, var = 0.0;
-};
 
 struct Config {
     const char* name;
@@ -43,38 +37,23 @@ pm::LoadOptions with_environment(bool patch) {
 }
 
 // Per-pixel mean and variance of the specular layer (where a glossy lobe's environment light lands).
-std::vector<Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
+std::vector<pm::test::Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
     pm::test::GltfBuilder b;
     const float s = 5.0f;
     b.quad({-s, 0, -s}, {-s, 0, s}, {s, 0, s}, {s, 0, -s}, b.mirror(glm::vec3(0.9f), c.roughness)); // faces +y
     b.camera({-0.5f, 1, 0}, pm::test::look_rotation(glm::normalize(glm::vec3(0.5f, -1, 0))), 0.8f);
     const auto scene = b.load(with_environment(c.patch));
-    pm::PhotonSettings ps;
-    ps.global_map = pm::Toggle::off;
-    ps.caustics = pm::Toggle::off;
-    const auto maps = pm::PhotonMaps::build(*scene, ps);
-    pm::RenderSettings rs;
-    rs.glossy_samples = 1;
-    rs.area_samples = 1;
-    RenderPlan plan;
-    for (pm::Layer l : {pm::Layer::direct, pm::Layer::specular, pm::Layer::emitted}) plan.plan(l);
-    const Integrator integrator(scene->data(), maps->data(), rs, plan, IntegratorOptions{strategy});
-    std::vector<Moments> out;
+    const pm::test::DirectOnlyIntegrator rig(*scene, strategy);
+    const Integrator& integrator = rig.integrator;
+    std::vector<pm::test::Moments> out;
     ComponentClock clock;
     const glm::vec3 eye(-0.5f, 1.0f, 0.0f);
     for (float x : {-0.3f, -0.1f, 0.0f, 0.1f, 0.3f}) {
         const Ray ray{eye, glm::normalize(glm::vec3(x, 0.0f, 0.05f) - eye)};
-        double sum = 0.0, sum2 = 0.0;
-        for (int i = 0; i < n; ++i) {
+        out.push_back(pm::test::moments_of(n, [&](int i) {
             Rng rng(13, RngDomain::tests, std::uint64_t(i));
-            const double v = integrator.sample(ray, rng, clock)[pm::Layer::specular].x;
-            sum += v;
-            sum2 += v * v;
-        }
-        Moments m;
-        m.mean = sum / n;
-        m.var = std::max(0.0, sum2 / n - m.mean * m.mean);
-        out.push_back(m);
+            return double(integrator.sample(ray, rng, clock)[pm::Layer::specular].x);
+        }));
     }
     return out;
 }
@@ -92,19 +71,8 @@ TEST(GlossyEnvironmentMis, StrategiesAgreeAndMisHasTheLowestVariance) {
         const auto light = estimate(c, GlossyStrategy::light, n);
         const auto bsdf = estimate(c, GlossyStrategy::bsdf, n);
         const auto mis = estimate(c, GlossyStrategy::mis, n);
-        double v_light = 0.0, v_bsdf = 0.0, v_mis = 0.0;
-        for (std::size_t i = 0; i < mis.size(); ++i) {
-            std::printf("%-28s px %zu  light %.4f (var %.4g)  bsdf %.4f (var %.4g)  mis %.4f (var %.4g)\n", c.name, i,
-                        light[i].mean, light[i].var, bsdf[i].mean, bsdf[i].var, mis[i].mean, mis[i].var);
-            ASSERT_GT(mis[i].mean, 0.0) << c.name << " pixel " << i << ": the lobe sees the sky";
-            const double se = std::sqrt((light[i].var + bsdf[i].var + mis[i].var) / n);
-            EXPECT_NEAR(light[i].mean, mis[i].mean, 5 * se + 1e-6) << c.name << " pixel " << i;
-            EXPECT_NEAR(bsdf[i].mean, mis[i].mean, 5 * se + 1e-6) << c.name << " pixel " << i;
-            v_light += light[i].var;
-            v_bsdf += bsdf[i].var;
-            v_mis += mis[i].var;
-        }
-        std::printf("%-28s summed variance: light %.4g  bsdf %.4g  mis %.4g\n", c.name, v_light, v_bsdf, v_mis);
+        for (const auto& m : mis) ASSERT_GT(m.mean, 0.0) << c.name << ": the lobe sees the sky";
+        const auto [v_light, v_bsdf, v_mis] = pm::test::compare_strategies(c.name, light, bsdf, mis, n);
         EXPECT_LE(v_mis, 3.0 * std::min(v_light, v_bsdf)) << c.name;
         if (c.patch || c.roughness >= kConstantSkyNeeRoughness)
             EXPECT_LT(v_mis, 0.5 * v_bsdf) << c.name << ": the environment's samples must pay where they run";

@@ -6,9 +6,7 @@
 // broad lobe under a small light); MIS stays within a small factor of the
 // better one in each and has by far the lowest variance over both.
 #include "../support/gltf_builder.hpp"
-#include "render/integrator.hpp"
-#include <photonmap/photon_maps.hpp>
-#include <photonmap/scene.hpp>
+#include "../support/strategy_comparison.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,10 +17,6 @@ using namespace pm::detail;
 
 namespace {
 
-struct Moments {
-    double mean = 0.0, var = 0.0;
-};
-
 struct Config {
     const char* name;
     float roughness;
@@ -30,7 +24,7 @@ struct Config {
 };
 
 // Per-pixel mean and variance of the specular layer (where glossy direct light lands) for each strategy.
-std::vector<Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
+std::vector<pm::test::Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
     pm::test::GltfBuilder b;
     b.quad({-4, -4, 0}, {4, -4, 0}, {4, 4, 0}, {-4, 4, 0}, b.mirror(glm::vec3(0.9f), c.roughness));
     const float h = c.half_size;
@@ -39,34 +33,19 @@ std::vector<Moments> estimate(const Config& c, GlossyStrategy strategy, int n) {
            b.emissive(glm::vec3(1.0f / (4 * h * h))));
     b.camera({-0.5f, 0, 1}, {0, 0, 0, 1}, 0.8f);
     const auto scene = b.load();
-    pm::PhotonSettings ps;
-    ps.global_map = pm::Toggle::off;
-    ps.caustics = pm::Toggle::off;
-    const auto maps = pm::PhotonMaps::build(*scene, ps);
-    pm::RenderSettings rs;
-    rs.glossy_samples = 1;
-    rs.area_samples = 1;
-    RenderPlan plan;
-    for (pm::Layer l : {pm::Layer::direct, pm::Layer::specular, pm::Layer::emitted}) plan.plan(l);
-    const Integrator integrator(scene->data(), maps->data(), rs, plan, IntegratorOptions{strategy});
-    std::vector<Moments> out;
+    const pm::test::DirectOnlyIntegrator rig(*scene, strategy);
+    const Integrator& integrator = rig.integrator;
+    std::vector<pm::test::Moments> out;
     ComponentClock clock;
     // Pixels along the plane through the mirror point (0, 0, 0) and beyond.
     for (float x : {-0.3f, -0.1f, 0.0f, 0.1f, 0.3f}) {
         const glm::vec3 eye(-0.5f, 0.0f, 1.0f);
         const Ray ray{eye, glm::normalize(glm::vec3(x, 0.05f, 0.0f) - eye)};
-        double s = 0.0, s2 = 0.0;
-        for (int i = 0; i < n; ++i) {
+        out.push_back(pm::test::moments_of(n, [&](int i) {
             Rng rng(11, RngDomain::tests, std::uint64_t(i));
             const LayerSample ls = integrator.sample(ray, rng, clock);
-            const double v = ls[pm::Layer::specular].x + ls[pm::Layer::direct].x;
-            s += v;
-            s2 += v * v;
-        }
-        Moments m;
-        m.mean = s / n;
-        m.var = std::max(0.0, s2 / n - m.mean * m.mean);
-        out.push_back(m);
+            return double(ls[pm::Layer::specular].x + ls[pm::Layer::direct].x);
+        }));
     }
     return out;
 }
@@ -81,18 +60,7 @@ TEST(GlossyMis, StrategiesAgreeAndMisHasTheLowestVariance) {
         const auto light = estimate(c, GlossyStrategy::light, n);
         const auto bsdf = estimate(c, GlossyStrategy::bsdf, n);
         const auto mis = estimate(c, GlossyStrategy::mis, n);
-        double v_light = 0.0, v_bsdf = 0.0, v_mis = 0.0;
-        for (std::size_t i = 0; i < mis.size(); ++i) {
-            std::printf("%-26s px %zu  light %.4f (var %.4g)  bsdf %.4f (var %.4g)  mis %.4f (var %.4g)\n", c.name, i,
-                        light[i].mean, light[i].var, bsdf[i].mean, bsdf[i].var, mis[i].mean, mis[i].var);
-            const double se = std::sqrt((light[i].var + bsdf[i].var + mis[i].var) / n);
-            EXPECT_NEAR(light[i].mean, mis[i].mean, 5 * se + 1e-6) << c.name << " pixel " << i;
-            EXPECT_NEAR(bsdf[i].mean, mis[i].mean, 5 * se + 1e-6) << c.name << " pixel " << i;
-            v_light += light[i].var;
-            v_bsdf += bsdf[i].var;
-            v_mis += mis[i].var;
-        }
-        std::printf("%-26s summed variance: light %.4g  bsdf %.4g  mis %.4g\n", c.name, v_light, v_bsdf, v_mis);
+        const auto [v_light, v_bsdf, v_mis] = pm::test::compare_strategies(c.name, light, bsdf, mis, n);
         EXPECT_LE(v_mis, 3.0 * std::min(v_light, v_bsdf)) << c.name;
         EXPECT_GT(v_mis, 0.0);
         total_light += v_light;

@@ -10,11 +10,22 @@
 
 namespace pm::detail {
 
+namespace {
+
+// Both estimators' view of the surface: normals facing the viewer, the
+// offset origin of shadow rays and the cosine lobe's frame.
+struct Vertex {
+    glm::vec3 ng, ns, origin;
+    Frame3 frame;
+    explicit Vertex(const Surface& s)
+        : ng(s.ng_facing()), ns(s.ns_facing()), origin(offset_ray_origin(s.p, ng)), frame(ns) {}
+};
+
+} // namespace
+
 glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, const Surface& s, int rounds, Rng& rng) {
     const EnvironmentMap& env = *scene.environment;
-    const glm::vec3 ng = s.ng_facing(), ns = s.ns_facing();
-    const glm::vec3 origin = offset_ray_origin(s.p, ng);
-    const Frame3 frame(ns);
+    const Vertex v(s);
     rounds = std::max(1, rounds);
     glm::vec3 e(0.0f);
     // A constant environment is sampled best by the cosine alone (no variance
@@ -24,19 +35,19 @@ glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, cons
         // The environment's own sample.
         const glm::vec2 ul = stratify(i, rounds, {rng.uniform(), rng.uniform()});
         const DirectSample ds = use_light ? sample_direct(scene, light, s.p, {ul.x, ul.y, 0.0f}) : DirectSample{};
-        const float cos_s = glm::dot(ds.wi, ns);
-        if (use_light && ds.pdf > 0.0f && cos_s > 0.0f && glm::dot(ds.wi, ng) > 0.0f &&
-            ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f && light_visible(scene, s.p, origin, ds))
+        const float cos_s = glm::dot(ds.wi, v.ns);
+        if (use_light && ds.pdf > 0.0f && cos_s > 0.0f && glm::dot(ds.wi, v.ng) > 0.0f &&
+            ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f && light_visible(scene, s.p, v.origin, ds))
             e += ds.irradiance * cos_s * power_heuristic(ds.pdf, cos_s / kPi);
 
         // The cosine lobe's sample; directions below the geometric surface carry nothing.
         const glm::vec2 uc = stratify(i, rounds, {rng.uniform(), rng.uniform()});
         const glm::vec3 local = square_to_cosine_hemisphere(uc);
-        const glm::vec3 wi = glm::normalize(frame.to_world(local));
+        const glm::vec3 wi = glm::normalize(v.frame.to_world(local));
         const float pdf_c = local.z / kPi;
-        if (!(pdf_c > 0.0f) || glm::dot(wi, ng) <= 0.0f) continue;
+        if (!(pdf_c > 0.0f) || glm::dot(wi, v.ng) <= 0.0f) continue;
         const glm::vec3 l = env.radiance(wi);
-        if (!(l.x + l.y + l.z > 0.0f) || scene.bvh->occluded(origin, wi, INFINITY)) continue;
+        if (!(l.x + l.y + l.z > 0.0f) || scene.bvh->occluded(v.origin, wi, INFINITY)) continue;
         // L cos / pdf_c = pi L.
         e += l * kPi * (use_light ? power_heuristic(pdf_c, env.pdf(wi)) : 1.0f);
     }
@@ -52,9 +63,7 @@ float environment_light_pdf(const SceneData& scene, const glm::vec3& wi, const g
 glm::vec3 environment_glossy(const SceneData& scene, std::size_t light, const Surface& s, const GltfBsdf& bsdf,
                              int rounds, float bsdf_count, bool mis, Rng& rng) {
     const EnvironmentMap& env = *scene.environment;
-    const glm::vec3 ng = s.ng_facing(), ns = s.ns_facing();
-    const glm::vec3 origin = offset_ray_origin(s.p, ng);
-    const Frame3 frame(ns);
+    const Vertex v(s);
     rounds = std::max(1, rounds);
     glm::vec3 sum(0.0f);
     for (int i = 0; i < rounds; ++i) {
@@ -63,7 +72,7 @@ glm::vec3 environment_glossy(const SceneData& scene, std::size_t light, const Su
         float pdf;
         if (env.is_constant()) {
             const glm::vec3 local = square_to_cosine_hemisphere(u);
-            wi = glm::normalize(frame.to_world(local));
+            wi = glm::normalize(v.frame.to_world(local));
             pdf = local.z / kPi;
             if (!(pdf > 0.0f)) continue;
             l_over_pdf = env.radiance(wi) / pdf;
@@ -73,10 +82,10 @@ glm::vec3 environment_glossy(const SceneData& scene, std::size_t light, const Su
             pdf = ds.pdf;
             l_over_pdf = ds.irradiance;
         }
-        if (!(pdf > 0.0f) || glm::dot(wi, ng) <= 0.0f || !(l_over_pdf.x + l_over_pdf.y + l_over_pdf.z > 0.0f)) continue;
+        if (!(pdf > 0.0f) || glm::dot(wi, v.ng) <= 0.0f || !(l_over_pdf.x + l_over_pdf.y + l_over_pdf.z > 0.0f)) continue;
         glm::vec3 f = bsdf.eval_glossy(wi); // f cos
         if (!(f.x + f.y + f.z > 0.0f)) continue;
-        if (scene.bvh->occluded(origin, wi, INFINITY)) continue;
+        if (scene.bvh->occluded(v.origin, wi, INFINITY)) continue;
         if (mis) f *= power_heuristic(float(rounds), pdf, bsdf_count, bsdf.pdf_glossy(wi));
         sum += f * l_over_pdf;
     }
