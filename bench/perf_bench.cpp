@@ -264,9 +264,10 @@ void bench_flann(const pm::PhotonMaps& maps, const RayBatch& b, const pm::Render
     if (!md.has_caustic() || b.diffuse_hits.empty()) return;
     std::vector<float> coords(md.caustic.size() * 3);
     for (std::size_t i = 0; i < md.caustic.size(); ++i)
-        for (int c = 0; c < 3; ++c) coords[3 * i + c] = md.caustic[i].position[c];
+        for (int c = 0; c < 3; ++c) coords[3 * i + c] = md.caustic.position(std::uint32_t(i))[c];
     using Tree = flann::KDTreeSingleIndex<flann::L2_Simple<float>>;
-    Tree tree(flann::Matrix<float>(coords.data(), md.caustic.size(), 3), flann::KDTreeSingleIndexParams(10, true));
+    Tree tree(flann::Matrix<float>(coords.data(), md.caustic.size(), 3),
+              flann::KDTreeSingleIndexParams(KdTree::kLeafSize, true));
     tree.buildIndex();
     const std::size_t n = std::min<std::size_t>(b.diffuse_hits.size(), 20000);
     const float r = float(rs.caustic_radius) * diagonal;
@@ -288,7 +289,7 @@ void bench_flann(const pm::PhotonMaps& maps, const RayBatch& b, const pm::Render
         const double ours = best_of(3, [&] {
             std::uint64_t found = 0;
             for (std::size_t i = 0; i < n; ++i) {
-                md.caustic_tree->knn(b.diffuse_hits[i], k, r * r, out, false);
+                md.caustic.tree().knn(b.diffuse_hits[i], k, r * r, out, false);
                 found += out.size();
             }
             g_sink = g_sink + found;
@@ -302,7 +303,7 @@ void bench_flann(const pm::PhotonMaps& maps, const RayBatch& b, const pm::Render
     const double est = best_of(3, [&] {
         glm::vec3 sum(0.0f);
         for (std::size_t i = 0; i < n; ++i)
-            sum += estimate_irradiance(*md.caustic_tree, md.caustic,
+            sum += estimate_irradiance(md.caustic,
                                        {b.diffuse_hits[i], b.diffuse_normals[i], std::size_t(rs.caustic_k), r,
                                         EstimateFilter::cone});
         g_sink = g_sink + std::uint64_t(sum.x > 0);
@@ -474,9 +475,10 @@ int main(int argc, char** argv) {
         {
             const auto& md = maps->data();
             const std::size_t stored = md.global.size() + md.caustic.size();
-            std::size_t trees = 0;
-            for (const auto* t : {&md.global_tree, &md.caustic_tree, &md.irradiance_tree})
-                if (t->has_value()) trees += (*t)->bytes();
+            // Trees: FLANN's nodes, index and coordinates (the positions);
+            // stores: the photon maps, i.e. trees plus packed photons.
+            const std::size_t trees = md.global.tree().bytes() + md.caustic.tree().bytes() + md.irradiance.tree().bytes();
+            const std::size_t stores = md.global.bytes() + md.caustic.bytes();
             std::size_t caches = 0;
             for (const auto* c : {&md.gather_cache, &md.caustic_cache})
                 if (*c) caches += (*c)->bytes();
@@ -485,6 +487,7 @@ int main(int argc, char** argv) {
             rep.num("bytes_per_photon", double(maps->bytes()) / double(std::max<std::size_t>(stored, 1)));
             rep.num("bytes_per_photon_trees", double(trees) / double(std::max<std::size_t>(stored, 1)));
             rep.num("bytes_per_photon_caches", double(caches) / double(std::max<std::size_t>(stored, 1)));
+            rep.num("bytes_per_photon_store", double(stores) / double(std::max<std::size_t>(stored, 1)));
         }
         rep.str("load_at_end", uptime());
         if (!json_path.empty()) std::ofstream(json_path) << rep.json();

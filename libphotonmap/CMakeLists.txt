@@ -48,8 +48,10 @@ add_library(photonmap SHARED
   src/image/image_metrics.cpp
   src/image/png.cpp
   src/image/regions.cpp
+  src/photons/irradiance_points.cpp
   src/photons/kd_tree.cpp
   src/photons/photon_maps.cpp
+  src/photons/photon_store.cpp
   src/photons/photon_tracer.cpp
   src/photons/radiance_estimate.cpp
   src/render/aux_layers.cpp

@@ -18,6 +18,7 @@ add_executable(library_tests
   test_layer_table.cpp
   test_lookup_memo.cpp
   test_media.cpp
+  test_photon_codes.cpp
   test_record_cache.cpp
   test_render_region.cpp
   test_russian_roulette.cpp

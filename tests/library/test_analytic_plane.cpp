@@ -45,7 +45,7 @@ double map_error(const pm::Scene& scene, std::uint64_t photons, std::uint64_t se
         // fixed, ~0.14 m at x = 0): the noise falls as 1/sqrt(k) while the
         // bias stays small, so the estimate converges. A fixed k would not.
         const pm::detail::EstimateQuery q{{x, 0.0f, 0.0f}, {0, 1, 0}, std::size_t(photons / 200), 0.5f};
-        const glm::vec3 e = pm::detail::estimate_irradiance(*d.global_tree, d.global, q);
+        const glm::vec3 e = pm::detail::estimate_irradiance(d.global, q);
         err += std::abs(e.x - analytic_e(x)) / analytic_e(x);
     }
     return err / 4.0;

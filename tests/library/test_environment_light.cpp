@@ -150,7 +150,7 @@ TEST(EnvironmentLight, PlaneUnderOneBrightPatch) {
     for (float x : {-1.5f, 0.0f, 1.5f})
         for (float z : {-1.5f, 0.0f, 1.5f}) {
             const pm::detail::EstimateQuery q{{x, 0, z}, {0, 1, 0}, 800, 2.0f};
-            photon_e += pm::detail::estimate_irradiance(*d.global_tree, d.global, q).x / 9.0;
+            photon_e += pm::detail::estimate_irradiance(d.global, q).x / 9.0;
         }
     EXPECT_NEAR(photon_e, e, 0.04 * e) << "global-map irradiance";
 

@@ -68,25 +68,28 @@ inline ::testing::AssertionResult photons_ok(const PhotonMaps& maps) {
             if (std::abs(glm::length(p.direction) - 1.0f) > 1e-3f || std::abs(glm::length(p.normal) - 1.0f) > 1e-3f)
                 return ::testing::AssertionFailure() << "photon with a non-unit direction or normal";
         }
-    for (const auto& ip : d.irradiance)
+    for (std::uint32_t i = 0; i < d.irradiance.size(); ++i)
         for (int c = 0; c < 3; ++c)
-            if (!std::isfinite(ip.irradiance[c]) || ip.irradiance[c] < 0.0f)
-                return ::testing::AssertionFailure() << "precomputed irradiance " << ip.irradiance[c];
+            if (const float e = d.irradiance.irradiance(i)[c]; !std::isfinite(e) || e < 0.0f)
+                return ::testing::AssertionFailure() << "precomputed irradiance " << e;
     return ::testing::AssertionSuccess();
 }
 
 // Sum of the stored global photons' power (W), per channel.
-inline glm::dvec3 stored_power(const std::vector<detail::Photon>& photons) {
+inline glm::dvec3 stored_power(const detail::PhotonStore& photons) {
     glm::dvec3 s(0.0);
     for (const auto& p : photons) s += glm::dvec3(p.power);
     return s;
 }
 
-// Largest channel of any stored photon's power.
-inline float max_photon_power(const std::vector<detail::Photon>& photons) {
+// Largest channel of any stored photon's power as the tracer made it: the
+// store's stochastic rounding (photons/shared_exponent.hpp) may round a
+// channel up by one step, at most 2^(1-M) of the photon's largest channel, so
+// that much is taken off the largest decoded channel.
+inline float max_photon_power(const detail::PhotonStore& photons) {
     float m = 0.0f;
     for (const auto& p : photons) m = std::max({m, p.power.x, p.power.y, p.power.z});
-    return m;
+    return float(double(m) / (1.0 + detail::PackedRgb32::kRelativeStep));
 }
 
 // Channel-averaged mean of an image over a rectangle.

@@ -37,11 +37,9 @@ TEST(PhotonMapEdges, KLargerThanThePhotonCount) {
     // max-radius disc, sum / (pi R^2), instead of inflating a sparse region.
     std::vector<pm::detail::Photon> photons;
     for (int i = 0; i < 100; ++i) photons.push_back(photon_at({0.01f * float(i % 10), 0.0f, 0.01f * float(i / 10)}, 1.0f));
-    std::vector<glm::vec3> pts;
-    for (const auto& p : photons) pts.push_back(p.position);
-    const pm::detail::KdTree tree(pts);
+    const pm::detail::PhotonStore store(photons, 1, pm::detail::RngDomain::tests);
     const pm::detail::EstimateQuery q{{0.05f, 0.0f, 0.05f}, {0, 1, 0}, 10000, 1.0f};
-    const glm::vec3 e = pm::detail::estimate_irradiance(tree, photons, q);
+    const glm::vec3 e = pm::detail::estimate_irradiance(store, q);
     EXPECT_NEAR(e.x, 100.0f / float(M_PI), 1e-3f);
 
     // Through the whole pipeline: global_k and caustic_k far above the counts.
@@ -60,20 +58,19 @@ TEST(PhotonMapEdges, AllNearestPhotonsAtOnePoint) {
     // 100k photons stacked on one point: the kd-tree builds (no endless split),
     // and r = 0 is floored instead of dividing by zero.
     std::vector<pm::detail::Photon> photons(100'000, photon_at({0.25f, 0.0f, -0.5f}, 1e-3f));
-    std::vector<glm::vec3> pts(photons.size(), photons[0].position);
-    const pm::detail::KdTree tree(pts);
+    const pm::detail::PhotonStore store(photons, 1, pm::detail::RngDomain::tests);
     for (auto filter : {pm::detail::EstimateFilter::box, pm::detail::EstimateFilter::cone}) {
         const pm::detail::EstimateQuery at{{0.25f, 0.0f, -0.5f}, {0, 1, 0}, 64, 0.1f, filter};
-        const glm::vec3 e = pm::detail::estimate_irradiance(tree, photons, at);
+        const glm::vec3 e = pm::detail::estimate_irradiance(store, at);
         ASSERT_TRUE(std::isfinite(e.x) && e.x > 0.0f);
         // The floor is 1e-6 of the max disc area: 64 photons over pi (1e-4)^2.
         EXPECT_LE(e.x, 64 * 1e-3f * 3.0f / (float(M_PI) * 1e-8f) * 1.001f);
         const pm::detail::EstimateQuery near{{0.26f, 0.0f, -0.5f}, {0, 1, 0}, 64, 0.1f, filter};
-        const glm::vec3 e2 = pm::detail::estimate_irradiance(tree, photons, near);
+        const glm::vec3 e2 = pm::detail::estimate_irradiance(store, near);
         ASSERT_TRUE(std::isfinite(e2.x) && e2.x >= 0.0f);
     }
     std::vector<pm::detail::Neighbor> found;
-    tree.knn({0.25f, 0.0f, -0.5f}, 64, 1.0f, found);
+    store.tree().knn({0.25f, 0.0f, -0.5f}, 64, 1.0f, found);
     EXPECT_EQ(found.size(), 64u);
 
     // Through the pipeline: a spot light with a 1e-3 rad cone piles every photon

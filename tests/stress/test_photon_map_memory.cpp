@@ -10,9 +10,10 @@
 namespace {
 
 // photon_maps.hpp documents at most this many bytes per stored global photon
-// (measured 94: the 48-byte photon, ~31 of kd-tree, ~16 of irradiance at every
-// 4th photon and its own kd-tree).
-constexpr double kDocumentedBytesPerPhoton = 120.0;
+// (estimated 41: the 12-byte packed photon, ~18 of kd-tree holding its
+// position, ~7 of irradiance at every 4th photon and its own kd-tree, ~2 of
+// gather records).
+constexpr double kDocumentedBytesPerPhoton = 48.0;
 
 } // namespace
 
@@ -56,8 +57,8 @@ TEST(PhotonMemorySlow, TenMillionPhotonsStayWithinTheDocumentedBytesPerPhoton) {
 
     // 10M emitted photons. The irradiance precompute (k-NN queries at every
     // stride-th photon) dominates the time on two cores, so it runs at every
-    // 64th photon here, which saves ~15 of the ~94 bytes per photon measured
-    // at the default stride of 4; the bound must hold either way.
+    // 64th photon here, which saves ~6 of the ~41 bytes per photon at the
+    // default stride of 4; the bound must hold either way.
     const Measured ten = measure(10'000'000, 16, 64);
     const auto& st = ten.maps->stats();
     ASSERT_EQ(st.global_emitted, 10'000'000u);
@@ -65,7 +66,8 @@ TEST(PhotonMemorySlow, TenMillionPhotonsStayWithinTheDocumentedBytesPerPhoton) {
     EXPECT_LE(ten.bytes_per_photon, kDocumentedBytesPerPhoton);
     // Memory is linear in the photon count: no per-photon growth from 1M to 10M.
     EXPECT_LE(ten.bytes_per_photon, defaults.bytes_per_photon * 1.05);
-    EXPECT_GE(ten.bytes_per_photon, double(sizeof(pm::detail::Photon))); // bytes() counts the photons themselves
+    // bytes() counts the photons themselves: packed payload and coordinates.
+    EXPECT_GE(ten.bytes_per_photon, double(sizeof(pm::detail::PackedPhoton) + 3 * sizeof(float)));
 
     // Energy at 10M: stored power = Phi (1 + a + ...) to within rounding, every
     // photon finite, none carrying more than its share.

@@ -51,9 +51,10 @@ public:
 
     const PhotonSettings& settings() const;
     const PhotonMapStats& stats() const;
-    // Bytes held by photons, precomputed irradiance and kd-trees: about 95 per
-    // stored global photon at the default settings (48 for the photon, ~31 for
-    // its kd-tree, ~16 for the irradiance at every 4th photon), at most 120
+    // Bytes held by photons, precomputed irradiance, kd-trees and record
+    // caches: about 41 per stored global photon at the default settings (12
+    // for the packed photon, ~18 for its kd-tree with the position, ~7 for the
+    // irradiance at every 4th photon, ~2 for the gather records), at most 48
     // (checked at 10 million photons by tests/stress/test_photon_map_memory.cpp).
     std::size_t bytes() const;
 

@@ -4,12 +4,14 @@
 
 namespace pm::detail {
 
-void make_map_caches(PhotonMapsData& maps, float scene_diagonal) {
+void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vector<std::uint32_t>& global_slot_of_input) {
     if (maps.has_global()) {
         std::vector<RecordSite> sites;
         sites.reserve(maps.global.size() / kGatherRecordStride + 1);
-        for (std::size_t i = 0; i < maps.global.size(); i += kGatherRecordStride)
-            sites.push_back({maps.global[i].position, maps.global[i].normal});
+        for (std::size_t i = 0; i < maps.global.size(); i += kGatherRecordStride) {
+            const std::uint32_t slot = global_slot_of_input[i];
+            sites.push_back({maps.global.position(slot), maps.global.normal(slot)});
+        }
         maps.gather_cache = std::make_unique<RecordCache>(
             sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f});
     }
@@ -19,11 +21,9 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal) {
         const RenderSettings defaults;
         maps.caustic_cache_k = defaults.caustic_k;
         maps.caustic_cache_radius = defaults.caustic_radius;
-        std::vector<RecordSite> sites(maps.caustic.size());
-        for (std::size_t i = 0; i < sites.size(); ++i) sites[i] = {maps.caustic[i].position, maps.caustic[i].normal};
         const float radius = float(defaults.caustic_radius) * scene_diagonal;
         maps.caustic_cache = std::make_unique<RecordCache>(
-            sites, *maps.caustic_tree, RecordLookup{kCausticRecordBlend, radius, 0.8f, 0.95f});
+            maps.caustic, RecordLookup{kCausticRecordBlend, radius, 0.8f, 0.95f});
     }
 }
 

@@ -7,14 +7,18 @@
 
 namespace pm::detail {
 
-// Final-gather records at every 16th global photon, 64 gather rays each.
+// Final-gather records at every 16th global photon (in the tracer's order),
+// 64 gather rays each.
 constexpr std::size_t kGatherRecordStride = 16;
 constexpr int kGatherRecordRays = 64;
 constexpr std::size_t kGatherRecordBlend = 8;
 constexpr std::size_t kCausticRecordBlend = 8;
 
 // Allocates (does not fill) the caches for maps whose photons are traced and
-// whose trees are built. `scene_diagonal` scales the caustic radius.
-void make_map_caches(PhotonMapsData& maps, float scene_diagonal);
+// whose trees are built. `scene_diagonal` scales the caustic radius;
+// `global_slot_of_input` is the global store's slot of each traced photon
+// (PhotonStore), so that records sit at the same photons, and seed the same
+// streams, whatever shape float rounding gave the tree.
+void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vector<std::uint32_t>& global_slot_of_input);
 
 } // namespace pm::detail

@@ -13,8 +13,13 @@
 //    continuous in the query position: no seams where the neighbour set
 //    changes, and no flicker between frames (the records do not move).
 // The storage is allocated when the maps are built and never grows, so the
-// bytes are known up front (PhotonMaps::bytes, the service's LRU budget).
-#include "../photons/kd_tree.hpp"
+// bytes are known up front (PhotonMaps::bytes, the service's LRU budget):
+// 8 bytes a record (the value rounded to nearest in 62 bits, 2^-17 of its
+// largest channel at worst, and a ready bit in one atomic word), plus, for
+// records that are not a photon store's photons, a kd-tree and a packed normal.
+#include "../photons/octahedral.hpp"
+#include "../photons/photon_store.hpp"
+#include "../photons/shared_exponent.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -46,17 +51,25 @@ struct RecordLookup {
 class RecordCache {
 public:
     static constexpr std::size_t kMaxK = 31;
-    // Records at `sites`; builds a kd-tree over their positions.
+    // Records at `sites`; builds a kd-tree over their positions. Records are
+    // numbered in the tree's slot order, not in the order of `sites`; id()
+    // gives back a record's place in `sites`.
     RecordCache(const std::vector<RecordSite>& sites, const RecordLookup& lookup);
-    // Records at `sites` whose positions are already indexed by `tree` (same
-    // order, e.g. the caustic photon map's tree): no second tree is built.
-    RecordCache(const std::vector<RecordSite>& sites, const KdTree& tree, const RecordLookup& lookup);
+    // A record at each photon of `store` (numbered by its slots), which must
+    // outlive the cache: no second tree, no second normal.
+    RecordCache(const PhotonStore& store, const RecordLookup& lookup);
     RecordCache(const RecordCache&) = delete;
     RecordCache& operator=(const RecordCache&) = delete;
 
-    std::size_t size() const { return m_normals.size(); }
+    std::size_t size() const { return m_size; }
+    // Where record `index` sits: what its fill evaluates.
+    RecordSite site(std::uint32_t index) const { return {tree().position(index), normal(index)}; }
+    // What a fill seeds its random stream from: the record's place in the
+    // sites it was made from (stable when float rounding reshapes the tree,
+    // unlike its index), or its index for a store's photons.
+    std::uint32_t id(std::uint32_t index) const { return m_ids.empty() ? index : m_ids[index]; }
     const RecordLookup& parameters() const { return m_lookup; }
-    // Bytes held: values, normals, fill flags and the tree when owned.
+    // Bytes held: the value words, and the tree, normals and ids when owned.
     std::size_t bytes() const;
     // Records filled so far (for stats and tests).
     std::size_t filled() const;
@@ -74,32 +87,39 @@ public:
     glm::vec3 value(std::uint32_t index, Fill&& fill) const;
 
 private:
-    struct Slot {
-        glm::vec3 value{0.0f};
-        std::atomic<std::uint32_t> state{0}; // 0 empty, 1 being written, 2 ready
-    };
-    const KdTree& tree() const { return m_own_tree ? *m_own_tree : *m_tree; }
+    using Code = PackedRgb62;
+    static constexpr std::uint64_t kReady = std::uint64_t(1) << 63; // above Code's 62 bits
+    static constexpr int kBase = -126; // Code::base_for(FLT_MAX): the whole float range
+
+    const KdTree& tree() const { return m_store ? m_store->tree() : *m_own_tree; }
+    glm::vec3 normal(std::uint32_t index) const {
+        return m_store ? m_store->normal(index) : decode_octahedral(m_normals[index]);
+    }
 
     RecordLookup m_lookup;
-    std::vector<glm::vec3> m_normals;
-    std::unique_ptr<Slot[]> m_slots;
+    std::size_t m_size = 0;
+    std::unique_ptr<std::atomic<std::uint64_t>[]> m_slots; // 0: not filled yet
+    // Records of their own (gather records) ...
     std::optional<KdTree> m_own_tree;
-    const KdTree* m_tree = nullptr;
+    std::vector<std::uint32_t> m_normals; // octahedral, in slot order
+    std::vector<std::uint32_t> m_ids;     // place in the sites, in slot order
+    // ... or a store's photons (caustic records).
+    const PhotonStore* m_store = nullptr;
 };
 
 template <class Fill>
 glm::vec3 RecordCache::value(std::uint32_t index, Fill&& fill) const {
-    Slot& slot = m_slots[index];
-    if (slot.state.load(std::memory_order_acquire) == 2) return slot.value;
+    std::atomic<std::uint64_t>& slot = m_slots[index];
+    const std::uint64_t stored = slot.load(std::memory_order_acquire);
+    if (stored & kReady) return Code::decode(stored, kBase);
     // Another thread may be filling the same record: both compute the same
-    // value (it depends on the index only), the first one stores it.
-    const glm::vec3 v = fill(index);
-    std::uint32_t expected = 0;
-    if (slot.state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
-        slot.value = v;
-        slot.state.store(2, std::memory_order_release);
-    }
-    return v;
+    // value (it depends on the index only), the first one stores it. The
+    // filler returns the rounded value too, so a frame that fills a record
+    // sees exactly what later frames read.
+    std::uint64_t word = Code::encode(fill(index), kBase, glm::vec3(0.5f)) | kReady;
+    std::uint64_t expected = 0;
+    if (!slot.compare_exchange_strong(expected, word, std::memory_order_acq_rel)) word = expected;
+    return Code::decode(word, kBase);
 }
 
 template <class Fill>
@@ -130,7 +150,7 @@ std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3
         const Neighbor& nb = near[i];
         const float wd = 1.0f - std::sqrt(nb.distance2) * inv_r;
         if (!(wd > 0.0f)) continue;
-        const float wn = std::clamp((glm::dot(m_normals[nb.index], n) - m_lookup.min_cos) * inv_cos, 0.0f, 1.0f);
+        const float wn = std::clamp((glm::dot(normal(nb.index), n) - m_lookup.min_cos) * inv_cos, 0.0f, 1.0f);
         const float w = wd * wn;
         if (!(w > 0.0f)) continue;
         sum += w * value(nb.index, fill);

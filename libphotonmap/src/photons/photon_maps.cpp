@@ -32,10 +32,54 @@ bool decide(Toggle toggle, const EffectDecision& effect, std::string& reason) {
     return false;
 }
 
-std::vector<glm::vec3> positions_of(const std::vector<Photon>& photons) {
-    std::vector<glm::vec3> p(photons.size());
-    for (std::size_t i = 0; i < photons.size(); ++i) p[i] = photons[i].position;
-    return p;
+// One photon map, global or caustic: trace its photons and store them (the
+// kd-tree and the packed photons), timing both and counting them in the stats.
+// slot_of_input receives each traced photon's slot (PhotonStore).
+PhotonStore build_map(const SceneData& sd, PhotonPass pass, std::uint64_t photons, const PhotonSettings& settings,
+                      const BsdfOptions& bsdf, const BuildOptions& options, PhotonMapStats& st,
+                      std::vector<std::uint32_t>* slot_of_input = nullptr) {
+    const bool global = pass == PhotonPass::global;
+    const std::string name = global ? "global" : "caustic";
+    auto t0 = Clock::now();
+    TraceStats ts;
+    const std::vector<Photon> traced = trace_photons(sd, pass, photons, settings.max_depth, bsdf, settings.seed,
+                                                     options.progress, options.cancel, &ts);
+    (global ? st.global_emitted : st.caustic_emitted) = ts.emitted;
+    (global ? st.global_stored : st.caustic_stored) = traced.size();
+    st.timings.push_back({name + " photon tracing", seconds_since(t0)});
+
+    t0 = Clock::now();
+    PhotonStore store(traced, settings.seed,
+                      global ? RngDomain::global_photon_rounding : RngDomain::caustic_photon_rounding,
+                      slot_of_input);
+    ++st.kd_trees_built;
+    st.timings.push_back({name + " kd-tree", seconds_since(t0)});
+    return store;
+}
+
+// Irradiance at every stride-th global photon in the tracer's order (not the
+// tree's: which photons carry a point must not depend on how float rounding
+// shaped the tree), each estimate excluding its own photon.
+IrradiancePoints precompute_irradiance(const PhotonMapsData& data, const std::vector<std::uint32_t>& slot_of_input,
+                                       const BuildOptions& options) {
+    const PhotonStore& global = data.global;
+    const std::size_t stride = std::size_t(data.settings.irradiance_stride);
+    const std::size_t n = (global.size() + stride - 1) / stride;
+    std::vector<IrradiancePoint> points(n);
+    ProgressReporter reporter(options.progress, options.cancel, "irradiance precompute", n);
+    oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, n, 1024), [&](auto range) {
+        reporter.check_cancel();
+        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+            const std::uint32_t slot = slot_of_input[i * stride];
+            EstimateQuery q{global.position(slot), global.normal(slot), std::size_t(data.settings.global_k),
+                            data.global_radius};
+            q.exclude = slot;
+            points[i] = {q.position, q.normal, estimate_irradiance(global, q)};
+        }
+        reporter.advance(range.size());
+    });
+    reporter.finish();
+    return IrradiancePoints(points, data.settings.seed);
 }
 
 } // namespace
@@ -45,19 +89,17 @@ glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3&
     thread_local std::vector<Neighbor> found;
     const float r2 = global_radius * global_radius;
     // The nearest point nearly always lies on the same surface: try it alone first.
-    irradiance_tree->knn(p, 1, r2, found);
-    if (!found.empty() && glm::dot(irradiance[found[0].index].normal, normal) >= 0.7f)
-        return irradiance[found[0].index].irradiance;
-    irradiance_tree->knn(p, 8, r2, found);
-    for (const Neighbor& nb : found) {
-        const IrradiancePoint& ip = irradiance[nb.index];
-        if (glm::dot(ip.normal, normal) >= 0.7f) return ip.irradiance;
-    }
+    irradiance.tree().knn(p, 1, r2, found);
+    if (!found.empty() && glm::dot(irradiance.normal(found[0].index), normal) >= 0.7f)
+        return irradiance.irradiance(found[0].index);
+    irradiance.tree().knn(p, 8, r2, found);
+    for (const Neighbor& nb : found)
+        if (glm::dot(irradiance.normal(nb.index), normal) >= 0.7f) return irradiance.irradiance(nb.index);
     // No precomputed point on this surface within the radius (a small or thin
     // object, a sparse corner): estimate from the photons directly. Nothing
     // farther is used: beyond the radius lies another room as often as not.
     const EstimateQuery q{p, normal, std::size_t(settings.global_k), global_radius};
-    return estimate_irradiance(*global_tree, global, q);
+    return estimate_irradiance(global, q);
 }
 
 } // namespace detail
@@ -87,64 +129,21 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
     bsdf_options.multiple_scattering = settings.energy_compensation != 0;
     detail::run_in_arena(options.threads, [&] {
         using detail::Clock;
+        std::vector<std::uint32_t> global_slot_of_input;
         if (st.global_built && settings.global_photons > 0) {
-            // Trace the global photons
-            auto t0 = Clock::now();
-            detail::TraceStats ts;
-            data->global = detail::trace_photons(sd, detail::PhotonPass::global, settings.global_photons,
-                                                 settings.max_depth, bsdf_options, settings.seed, options.progress,
-                                                 options.cancel, &ts);
-            st.global_emitted = ts.emitted;
-            st.global_stored = data->global.size();
-            st.timings.push_back({"global photon tracing", detail::seconds_since(t0)});
-
-            t0 = Clock::now();
-            data->global_tree.emplace(detail::positions_of(data->global));
+            data->global = detail::build_map(sd, detail::PhotonPass::global, settings.global_photons, settings,
+                                             bsdf_options, options, st, &global_slot_of_input);
+            const auto t0 = Clock::now();
+            data->irradiance = detail::precompute_irradiance(*data, global_slot_of_input, options);
             ++st.kd_trees_built;
-            st.timings.push_back({"global kd-tree", detail::seconds_since(t0)});
-
-            // Precompute irradiance at every stride-th global photon
-            t0 = Clock::now();
-            const std::size_t stride = std::size_t(settings.irradiance_stride);
-            const std::size_t n = (data->global.size() + stride - 1) / stride;
-            data->irradiance.resize(n);
-            detail::ProgressReporter reporter(options.progress, options.cancel, "irradiance precompute", n);
-            oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, n, 1024), [&](auto range) {
-                reporter.check_cancel();
-                for (std::size_t i = range.begin(); i < range.end(); ++i) {
-                    const detail::Photon& ph = data->global[i * stride];
-                    detail::EstimateQuery q{ph.position, ph.normal, std::size_t(settings.global_k),
-                                            data->global_radius};
-                    q.exclude = i * stride; // not its own photon
-                    data->irradiance[i] = {ph.position, ph.normal,
-                                           detail::estimate_irradiance(*data->global_tree, data->global, q)};
-                }
-                reporter.advance(range.size());
-            });
-            reporter.finish();
-            std::vector<glm::vec3> pts(n);
-            for (std::size_t i = 0; i < n; ++i) pts[i] = data->irradiance[i].position;
-            data->irradiance_tree.emplace(pts);
-            ++st.kd_trees_built;
-            st.irradiance_points = n;
+            st.irradiance_points = data->irradiance.size();
             st.timings.push_back({"irradiance precompute", detail::seconds_since(t0)});
         }
-        if (st.caustic_built && settings.caustic_photons > 0) {
-            auto t0 = Clock::now();
-            detail::TraceStats ts;
-            data->caustic = detail::trace_photons(sd, detail::PhotonPass::caustic, settings.caustic_photons,
-                                                  settings.max_depth, bsdf_options, settings.seed, options.progress,
-                                                  options.cancel, &ts);
-            st.caustic_emitted = ts.emitted;
-            st.caustic_stored = data->caustic.size();
-            st.timings.push_back({"caustic photon tracing", detail::seconds_since(t0)});
-            t0 = Clock::now();
-            data->caustic_tree.emplace(detail::positions_of(data->caustic));
-            ++st.kd_trees_built;
-            st.timings.push_back({"caustic kd-tree", detail::seconds_since(t0)});
-        }
+        if (st.caustic_built && settings.caustic_photons > 0)
+            data->caustic = detail::build_map(sd, detail::PhotonPass::caustic, settings.caustic_photons, settings,
+                                              bsdf_options, options, st);
         auto t0 = Clock::now();
-        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f));
+        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f), global_slot_of_input);
         st.timings.push_back({"record caches", detail::seconds_since(t0)});
     });
     return std::make_shared<const PhotonMaps>(std::move(data));
@@ -157,10 +156,8 @@ const PhotonMapStats& PhotonMaps::stats() const { return m_data->stats; }
 
 std::size_t PhotonMaps::bytes() const {
     const auto& d = *m_data;
-    std::size_t b = sizeof(d) + (d.global.capacity() + d.caustic.capacity()) * sizeof(detail::Photon) +
-                    d.irradiance.capacity() * sizeof(detail::IrradiancePoint);
-    for (const auto* t : {&d.global_tree, &d.caustic_tree, &d.irradiance_tree})
-        if (t->has_value()) b += (*t)->bytes();
+    std::size_t b = sizeof(d) - 2 * sizeof(detail::PhotonStore) - sizeof(detail::IrradiancePoints) +
+                    d.global.bytes() + d.caustic.bytes() + d.irradiance.bytes();
     for (const auto* c : {&d.gather_cache, &d.caustic_cache})
         if (*c) b += (*c)->bytes();
     return b;

@@ -2,9 +2,9 @@
 // What PhotonMaps holds: the photons, their kd-trees and the irradiance
 // precomputed at global photons (Christensen 1999), so that a final-gather
 // ray costs one nearest-neighbour lookup.
-#include "kd_tree.hpp"
+#include "irradiance_points.hpp"
+#include "photon_store.hpp"
 #include "../cache/record_cache.hpp"
-#include "photon.hpp"
 #include <photonmap/photon_maps.hpp>
 
 #include <memory>
@@ -13,25 +13,16 @@
 
 namespace pm::detail {
 
-struct IrradiancePoint {
-    glm::vec3 position;
-    glm::vec3 normal;
-    glm::vec3 irradiance; // W/m^2, from the global map
-};
-
 struct PhotonMapsData {
     PhotonSettings settings;
     PhotonMapStats stats;
     float global_radius = 0.0f;  // world units
-    std::vector<Photon> global;
-    std::vector<Photon> caustic;
-    std::optional<KdTree> global_tree;
-    std::optional<KdTree> caustic_tree;
-    std::vector<IrradiancePoint> irradiance;
-    std::optional<KdTree> irradiance_tree;
+    PhotonStore global;  // empty when not built
+    PhotonStore caustic;
+    IrradiancePoints irradiance; // at every irradiance_stride-th global photon (slot order)
     // World-space caches shared by every frame of these maps (src/cache/),
     // filled lazily by the renderer; values depend on record index and maps only.
-    //   gather_cache: final-gathered irradiance at every kGatherRecordStride-th global photon.
+    //   gather_cache: final-gathered irradiance at every kGatherRecordStride-th global photon (slot order).
     //   caustic_cache: caustic irradiance at each caustic photon, for the
     //   caustic_k / caustic_radius it was made for (other settings estimate per sample).
     std::unique_ptr<RecordCache> gather_cache;
@@ -39,8 +30,8 @@ struct PhotonMapsData {
     int caustic_cache_k = 0;
     double caustic_cache_radius = 0.0; // fraction of the scene diagonal, as in RenderSettings
 
-    bool has_global() const { return irradiance_tree.has_value() && irradiance_tree->size() > 0; }
-    bool has_caustic() const { return caustic_tree.has_value() && caustic_tree->size() > 0; }
+    bool has_global() const { return irradiance.size() > 0; }
+    bool has_caustic() const { return !caustic.empty(); }
 
     // Irradiance at the nearest precomputed point on a surface facing like
     // `normal` within the global radius; where there is none, a direct k-NN

@@ -8,11 +8,11 @@
 
 namespace pm::detail {
 
-glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q) {
+glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q) {
     thread_local std::vector<Neighbor> found;
     const float max_r2 = q.max_radius * q.max_radius;
     const bool excluding = q.exclude != std::size_t(-1);
-    tree.knn(q.position, q.k + (excluding ? 1 : 0), max_r2, found, false);
+    photons.tree().knn(q.position, q.k + (excluding ? 1 : 0), max_r2, found, false);
     if (excluding)
         found.erase(std::remove_if(found.begin(), found.end(), [&](const Neighbor& nb) { return nb.index == q.exclude; }),
                     found.end());
@@ -33,12 +33,11 @@ glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& pho
     const float r = std::sqrt(r2);
     glm::vec3 sum(0.0f);
     for (const Neighbor& nb : found) {
-        const Photon& ph = photons[nb.index];
-        if (glm::dot(ph.direction, q.normal) >= 0.0f) continue;  // arrived from behind
-        if (glm::dot(ph.normal, q.normal) < 0.5f) continue;       // another surface (corner, back face)
+        if (glm::dot(photons.direction(nb.index), q.normal) >= 0.0f) continue; // arrived from behind
+        if (glm::dot(photons.normal(nb.index), q.normal) < 0.5f) continue;     // another surface (corner, back face)
         float w = 1.0f;
         if (q.filter == EstimateFilter::cone) w = std::max(0.0f, 1.0f - std::sqrt(nb.distance2) / r);
-        sum += w * ph.power;
+        sum += w * photons.power(nb.index);
     }
     // The cone filter's weights integrate to 1/3 of the disc: divide by (1 - 2/3).
     float norm = q.filter == EstimateFilter::cone ? 3.0f : 1.0f;

@@ -1,8 +1,7 @@
 #pragma once
 // The method's density estimate: irradiance from the k nearest photons within
 // a maximum radius, normalised by the disc area pi r^2.
-#include "kd_tree.hpp"
-#include "photon.hpp"
+#include "photon_store.hpp"
 
 #include <glm/vec3.hpp>
 #include <vector>
@@ -22,7 +21,7 @@ struct EstimateQuery {
     EstimateFilter filter = EstimateFilter::box;
     // A photon not to count: the one an estimate is centred on (the
     // irradiance precompute), which would otherwise bias it by ~1/(k-2).
-    std::size_t exclude = std::size_t(-1);
+    std::size_t exclude = std::size_t(-1); // a slot of the store
 };
 
 // Irradiance E (W/m^2) at the query. Photons that arrived from behind the
@@ -33,6 +32,6 @@ struct EstimateQuery {
 // exclude). No further (k-1)/k factor: stored photons are spread more evenly
 // than a Poisson process (stratified emission), and with it the diffuse
 // furnace read 12 % low at k = 8 (tests/accuracy/test_diffuse_furnace.cpp).
-glm::vec3 estimate_irradiance(const KdTree& tree, const std::vector<Photon>& photons, const EstimateQuery& q);
+glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q);
 
 } // namespace pm::detail

@@ -158,7 +158,7 @@ glm::vec3 Integrator::caustic_irradiance(const Surface& s) const {
     if (!m_plan[Layer::caustic] || !m_maps.has_caustic()) return glm::vec3(0.0f);
     const EstimateQuery q{s.p, s.ng_facing(), std::size_t(m_settings.caustic_k), m_caustic_radius,
                           EstimateFilter::cone};
-    return estimate_irradiance(*m_maps.caustic_tree, m_maps.caustic, q);
+    return estimate_irradiance(m_maps.caustic, q);
 }
 
 glm::vec3 Integrator::follow_gather(Ray ray, MediumStack medium, Rng& rng) const {

@@ -14,12 +14,12 @@
 namespace pm::detail {
 
 glm::vec3 Integrator::gather_record(std::uint32_t index) const {
-    const Photon& ph = m_maps.global[std::size_t(index) * kGatherRecordStride];
+    const RecordSite site = m_maps.gather_cache->site(index);
     Surface s;
-    s.p = ph.position;
-    s.ng = s.ns = ph.normal;
+    s.p = site.position;
+    s.ng = s.ns = site.normal;
     s.front = true;
-    Rng rng(m_maps.settings.seed, RngDomain::gather_records, index);
+    Rng rng(m_maps.settings.seed, RngDomain::gather_records, m_maps.gather_cache->id(index));
     // A record knows only its point: its medium (a diffuse object inside glass) is found by a walk.
     const MediumStack medium = m_media ? media_at(m_scene, offset_ray_origin(s.p, s.ng)) : MediumStack{};
     return gather_irradiance(s, kGatherRecordRays, medium, rng);
@@ -47,10 +47,10 @@ glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {
                         m_settings.caustic_radius == m_maps.caustic_cache_radius;
     if (!usable) return caustic_irradiance(s);
     const auto fill = [this](std::uint32_t i) {
-        const Photon& ph = m_maps.caustic[i];
+        const RecordSite site = m_maps.caustic_cache->site(i);
         Surface at;
-        at.p = ph.position;
-        at.ng = at.ns = ph.normal;
+        at.p = site.position;
+        at.ng = at.ns = site.normal;
         at.front = true;
         return caustic_irradiance(at);
     };

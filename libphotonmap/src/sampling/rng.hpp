@@ -17,7 +17,9 @@ inline std::uint64_t mix64(std::uint64_t z) {
 // Domains keep the streams of different passes apart.
 enum class RngDomain : std::uint64_t {
     global_photons = 1, caustic_photons = 2, pixels = 3, analysis = 4, tests = 5,
-    gather_records = 6
+    gather_records = 6,
+    // Dithers for the unbiased rounding of stored values (photons/shared_exponent.hpp).
+    global_photon_rounding = 7, caustic_photon_rounding = 8, irradiance_rounding = 9
 };
 
 // PCG32 (O'Neill): small state, good statistics, cheap to seed per path.
