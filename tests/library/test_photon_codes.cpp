@@ -224,3 +224,25 @@ TEST(PhotonStore, CodesDoNotChangeWithTheLightsPower) {
                             1e-5f * std::max({unit.power(s).x, unit.power(s).y, unit.power(s).z})) << s;
     }
 }
+
+TEST(PhotonStore, SquareRootFreeTestsAgreeWithTheDecodedVectors) {
+    // The density estimate tests each photon's direction (sign) and normal
+    // (cosine >= 0.5) on the unnormalised decoding: the same verdict as on
+    // the unit vectors, away from the cut-off's own rounding.
+    Rng rng(1, RngDomain::tests, 45);
+    std::vector<Photon> photons(20'000);
+    for (auto& p : photons) {
+        const glm::vec3 d = sample_sphere_rejection(rng);
+        const glm::vec3 m = sample_sphere_rejection(rng);
+        p = {{rng.uniform(), rng.uniform(), rng.uniform()}, glm::vec3(1.0f), d, m};
+    }
+    const PhotonStore store(photons, 5, RngDomain::tests);
+    for (int q = 0; q < 20; ++q) {
+        const glm::vec3 n = sample_sphere_rejection(rng);
+        for (std::uint32_t s = 0; s < store.size(); ++s) {
+            const float cd = glm::dot(store.direction(s), n), cn = glm::dot(store.normal(s), n);
+            if (std::abs(cd) > 1e-6f) ASSERT_EQ(store.arrived_against(s, n), cd < 0.0f) << s;
+            if (std::abs(cn - 0.5f) > 1e-5f) ASSERT_EQ(store.normal_within(s, n, 0.5f), cn >= 0.5f) << s;
+        }
+    }
+}

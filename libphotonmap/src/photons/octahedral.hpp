@@ -19,15 +19,18 @@ constexpr float kScale = 32767.0f;
 
 inline float sign_not_zero(float v) { return v >= 0.0f ? 1.0f : -1.0f; }
 
-inline glm::vec3 unfold(float u, float v) {
+// On the octahedron |x| + |y| + |z| = 1, not unit length.
+inline glm::vec3 unfold_unnormalised(float u, float v) {
     glm::vec3 n(u, v, 1.0f - std::abs(u) - std::abs(v));
     // The lower hemisphere is folded over the diagonals of the square.
     const float t = std::max(-n.z, 0.0f);
     n.x -= t * sign_not_zero(n.x);
     n.y -= t * sign_not_zero(n.y);
-    // |x| + |y| + |z| = 1 here, so the length is at least 1/sqrt(3): never 0.
-    return glm::normalize(n);
+    return n;
 }
+
+// The length is at least 1/sqrt(3): never 0.
+inline glm::vec3 unfold(float u, float v) { return glm::normalize(unfold_unnormalised(u, v)); }
 
 inline std::uint32_t pack(int u, int v) {
     return (std::uint32_t(std::uint16_t(std::int16_t(u))) << 16) | std::uint32_t(std::uint16_t(std::int16_t(v)));
@@ -41,6 +44,15 @@ inline glm::vec3 decode_octahedral(std::uint32_t code) {
     const auto v = float(std::int16_t(std::uint16_t(code & 0xffffu)));
     // -32768 is never written; clamp so it still decodes inside the square.
     return unfold(std::max(u / kScale, -1.0f), std::max(v / kScale, -1.0f));
+}
+
+// The decoded direction before normalisation (length in [1/sqrt(3), 1]): what
+// a sign or cosine test needs without a square root (radiance_estimate.cpp).
+inline glm::vec3 decode_octahedral_unnormalised(std::uint32_t code) {
+    using namespace octahedral_detail;
+    const auto u = float(std::int16_t(std::uint16_t(code >> 16)));
+    const auto v = float(std::int16_t(std::uint16_t(code & 0xffffu)));
+    return unfold_unnormalised(std::max(u / kScale, -1.0f), std::max(v / kScale, -1.0f));
 }
 
 // `n` need not be unit length; a zero, infinite or NaN vector encodes as +z.

@@ -40,6 +40,16 @@ public:
     glm::vec3 power(std::uint32_t slot) const { return m_power.decode(m_photons[slot].power); }
     glm::vec3 direction(std::uint32_t slot) const { return decode_octahedral(m_photons[slot].direction); }
     glm::vec3 normal(std::uint32_t slot) const { return decode_octahedral(m_photons[slot].normal); }
+    // Whether the photon arrived from the side `n` faces (decoded without a square root).
+    bool arrived_against(std::uint32_t slot, const glm::vec3& n) const {
+        return glm::dot(decode_octahedral_unnormalised(m_photons[slot].direction), n) < 0.0f;
+    }
+    // Whether the photon's normal is within acos(min_cos) of unit `n`, min_cos >= 0.
+    bool normal_within(std::uint32_t slot, const glm::vec3& n, float min_cos) const {
+        const glm::vec3 m = decode_octahedral_unnormalised(m_photons[slot].normal);
+        const float c = glm::dot(m, n);
+        return c >= 0.0f && c * c >= min_cos * min_cos * glm::dot(m, m);
+    }
     Photon operator[](std::size_t slot) const {
         const auto s = std::uint32_t(slot);
         return {position(s), power(s), direction(s), normal(s)};

@@ -33,8 +33,8 @@ glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q
     const float r = std::sqrt(r2);
     glm::vec3 sum(0.0f);
     for (const Neighbor& nb : found) {
-        if (glm::dot(photons.direction(nb.index), q.normal) >= 0.0f) continue; // arrived from behind
-        if (glm::dot(photons.normal(nb.index), q.normal) < 0.5f) continue;     // another surface (corner, back face)
+        if (!photons.arrived_against(nb.index, q.normal)) continue; // arrived from behind
+        if (!photons.normal_within(nb.index, q.normal, 0.5f)) continue; // another surface (corner, back face)
         float w = 1.0f;
         if (q.filter == EstimateFilter::cone) w = std::max(0.0f, 1.0f - std::sqrt(nb.distance2) / r);
         sum += w * photons.power(nb.index);
