@@ -151,8 +151,11 @@ TEST(SharedExponent, EdgeCasesNeverDecodeToNaNOrInfinity) {
     const glm::vec3 sat = C::decode(C::encode(glm::vec3(1e30f), base, glm::vec3(0.5f)), base);
     EXPECT_TRUE(std::isfinite(sat.x) && sat.x > 1.0f);
     // Denormal power at its own base: full precision.
+    // Denormals may be flushed in this process (Embree sets FTZ/DAZ on the
+    // threads that render, and library_tests runs in one process under
+    // run_sanitized.sh): then take the smallest value whose half is normal.
     volatile float tiny_v = 1e-40f;
-    const float tiny = tiny_v * 1.0f == 0.0f ? FLT_MIN : 1e-40f; // denormals may be flushed here
+    const float tiny = tiny_v * 1.0f == 0.0f ? 2.0f * FLT_MIN : 1e-40f;
     const int tiny_base = C::base_for(tiny);
     const glm::vec3 dt = C::decode(C::encode(glm::vec3(tiny, tiny * 0.5f, 0.0f), tiny_base, glm::vec3(0.5f)), tiny_base);
     EXPECT_NEAR(dt.x / tiny, 1.0, std::ldexp(1.0, -9));
