@@ -1,5 +1,7 @@
 #include "map_caches.hpp"
 
+#include "../photons/kd_tree_leaf_sizes.hpp"
+
 #include <photonmap/settings.hpp>
 
 namespace pm::detail {
@@ -13,7 +15,7 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vect
             sites.push_back({maps.global.position(slot), maps.global.normal(slot)});
         }
         maps.gather_cache = std::make_unique<RecordCache>(
-            sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f});
+            sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f}, kGatherRecordLeafSize);
     }
     if (maps.has_caustic()) {
         // Made for the default caustic estimate; a render asking for another

@@ -12,10 +12,10 @@ std::vector<glm::vec3> positions_of(const std::vector<RecordSite>& sites) {
 
 } // namespace
 
-RecordCache::RecordCache(const std::vector<RecordSite>& sites, const RecordLookup& lookup)
+RecordCache::RecordCache(const std::vector<RecordSite>& sites, const RecordLookup& lookup, int leaf_size)
     : m_lookup(lookup), m_size(sites.size()), m_slots(std::make_unique<std::atomic<std::uint64_t>[]>(sites.size())) {
     std::vector<std::uint32_t> slot_to_input;
-    m_own_tree.emplace(positions_of(sites), &slot_to_input);
+    m_own_tree.emplace(positions_of(sites), &slot_to_input, leaf_size);
     m_normals.resize(sites.size());
     for (std::size_t slot = 0; slot < sites.size(); ++slot)
         m_normals[slot] = encode_octahedral(sites[slot_to_input[slot]].normal);

@@ -54,7 +54,7 @@ public:
     // Records at `sites`; builds a kd-tree over their positions. Records are
     // numbered in the tree's slot order, not in the order of `sites`; id()
     // gives back a record's place in `sites`.
-    RecordCache(const std::vector<RecordSite>& sites, const RecordLookup& lookup);
+    RecordCache(const std::vector<RecordSite>& sites, const RecordLookup& lookup, int leaf_size = KdTree::kLeafSize);
     // A record at each photon of `store` (numbered by its slots), which must
     // outlive the cache: no second tree, no second normal.
     RecordCache(const PhotonStore& store, const RecordLookup& lookup);

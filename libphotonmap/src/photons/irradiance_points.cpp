@@ -1,5 +1,6 @@
 #include "irradiance_points.hpp"
 
+#include "kd_tree_leaf_sizes.hpp"
 #include "../sampling/rng.hpp"
 
 #include <algorithm>
@@ -18,7 +19,7 @@ IrradiancePoints::IrradiancePoints(const std::vector<IrradiancePoint>& points, s
     }
     m_code = RelativeRgb32(largest);
     std::vector<std::uint32_t> slot_to_input;
-    m_tree = KdTree(positions, &slot_to_input);
+    m_tree = KdTree(positions, &slot_to_input, kIrradianceLeafSize);
     m_points.resize(points.size());
     for (std::size_t slot = 0; slot < points.size(); ++slot) {
         const std::uint32_t input = slot_to_input[slot];

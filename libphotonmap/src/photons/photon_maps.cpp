@@ -1,6 +1,7 @@
 #include "photon_maps_data.hpp"
 
 #include "photon_tracer.hpp"
+#include "kd_tree_leaf_sizes.hpp"
 #include "radiance_estimate.hpp"
 #include "../cache/map_caches.hpp"
 #include "../core/progress_reporter.hpp"
@@ -51,7 +52,7 @@ PhotonStore build_map(const SceneData& sd, PhotonPass pass, std::uint64_t photon
     t0 = Clock::now();
     PhotonStore store(traced, settings.seed,
                       global ? RngDomain::global_photon_rounding : RngDomain::caustic_photon_rounding,
-                      slot_of_input);
+                      slot_of_input, global ? kGlobalLeafSize : kCausticLeafSize);
     ++st.kd_trees_built;
     st.timings.push_back({name + " kd-tree", seconds_since(t0)});
     return store;
