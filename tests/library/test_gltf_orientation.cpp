@@ -4,6 +4,7 @@
 // split where mirrored uv layouts share vertices, and the default camera of
 // a flat scene. The cases are those of the Khronos NegativeScaleTest,
 // TwoSidedPlane and mirrored-uv assets, reduced to one quad or two.
+#include "../support/direct_light_render.hpp"
 #include "../support/gltf_builder.hpp"
 #include "gltf/gltf_tangents.hpp"
 
@@ -25,26 +26,8 @@ constexpr int kRes = 32;
 
 const Json kNearest = {{"magFilter", 9728}, {"minFilter", 9728}};
 
-pm::Frame render(const pm::Scene& scene) {
-    pm::PhotonSettings ps;
-    ps.global_photons = 1000;
-    ps.caustic_photons = 1000;
-    ps.global_map = pm::Toggle::off;
-    ps.caustics = pm::Toggle::off;
-    const auto maps = pm::PhotonMaps::build(scene, ps);
-    pm::RenderSettings rs;
-    rs.width = kRes;
-    rs.height = kRes;
-    rs.spp = 4;
-    rs.max_spp = 4;
-    rs.gather_rays = 1;
-    return pm::render(scene, *maps, scene.camera(0), rs);
-}
-
-glm::vec3 pixel(const pm::Image& img, int x, int y) {
-    const std::size_t i = 3 * (std::size_t(y) * std::size_t(img.width) + std::size_t(x));
-    return {img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
-}
+pm::Frame render(const pm::Scene& scene) { return pm::test::render_without_maps(scene, kRes, 4); }
+using pm::test::pixel;
 glm::vec3 centre(const pm::Image& img) { return pixel(img, img.width / 2, img.height / 2); }
 
 // The square [-1, 1]^2 at height z, front towards +z (CCW seen from +z) or -z.
@@ -57,6 +40,20 @@ void square(GltfBuilder& b, float z, bool front_to_plus_z, int material) {
 void camera_at_plus_z(GltfBuilder& b) { b.ortho_camera({0, 0, 2}, {0, 0, 0, 1}, 1.0f); }
 
 // An emitter of radiance `l` that reflects nothing, so a pixel reads l exactly.
+// A grey Lambertian (albedo 0.5, no specular layer), double-sided, whose
+// 16-bit normal map tilts every normal by kTilt towards +v in tangent space.
+constexpr float kTilt = kPi / 6;
+int tilted_normal_map_material(GltfBuilder& b) {
+    const std::uint16_t g = std::uint16_t(std::lround((0.5f + 0.5f * std::sin(kTilt)) * 65535.0f));
+    const std::uint16_t z = std::uint16_t(std::lround((0.5f + 0.5f * std::cos(kTilt)) * 65535.0f));
+    const int tex = b.png_texture(1, 1, {32768, g, z, 65535}, 16, kNearest);
+    return b.raw_material({{"pbrMetallicRoughness",
+                            {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+                           {"normalTexture", {{"index", tex}}},
+                           {"doubleSided", true},
+                           {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+}
+
 int black_emitter(GltfBuilder& b, float l, bool double_sided) {
     return b.emissive(glm::vec3(l), glm::vec3(0.0f), double_sided);
 }
@@ -136,16 +133,9 @@ struct NormalMapped {
 };
 
 pm::Frame render_normal_mapped(const NormalMapped& q) {
-    const float tilt = kPi / 6;
+    const float tilt = kTilt;
     GltfBuilder b;
-    const std::uint16_t g = std::uint16_t(std::lround((0.5f + 0.5f * std::sin(tilt)) * 65535.0f));
-    const std::uint16_t z = std::uint16_t(std::lround((0.5f + 0.5f * std::cos(tilt)) * 65535.0f));
-    const int tex = b.png_texture(1, 1, {32768, g, z, 65535}, 16, kNearest);
-    const int mat = b.raw_material({{"pbrMetallicRoughness",
-                                     {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
-                                    {"normalTexture", {{"index", tex}}},
-                                    {"doubleSided", true},
-                                    {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+    const int mat = tilted_normal_map_material(b);
     Json attrs = {{"TEXCOORD_0", b.float_accessor({0, 1, 1, 1, 1, 0, 0, 0}, 2)},
                   {"NORMAL", b.float_accessor({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, 3)}};
     if (q.with_tangents) attrs["TANGENT"] = b.float_accessor({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}, 4);
@@ -224,17 +214,10 @@ TEST(GltfOrientation, NormalMapAcrossAMirroredUvSeamShadesBothHalvesAlike) {
     // The pair above, normal-mapped (30 degrees towards the image's up) and lit
     // from 30 degrees above: every pixel reads the albedo 0.5, next to the seam
     // too, where unsplit shared vertices would average +x and -x into nothing.
-    const float tilt = kPi / 6;
+    const float tilt = kTilt;
     MirroredPair m;
     GltfBuilder b;
-    const std::uint16_t g = std::uint16_t(std::lround((0.5f + 0.5f * std::sin(tilt)) * 65535.0f));
-    const std::uint16_t z = std::uint16_t(std::lround((0.5f + 0.5f * std::cos(tilt)) * 65535.0f));
-    const int tex = b.png_texture(1, 1, {32768, g, z, 65535}, 16, kNearest);
-    const int mat = b.raw_material({{"pbrMetallicRoughness",
-                                     {{"baseColorFactor", {0.5, 0.5, 0.5, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
-                                    {"normalTexture", {{"index", tex}}},
-                                    {"doubleSided", true},
-                                    {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+    const int mat = tilted_normal_map_material(b);
     std::vector<float> uv, n;
     for (const glm::vec2& t : m.uv) uv.insert(uv.end(), {t.x, t.y});
     for (const glm::vec3& v : m.normals) n.insert(n.end(), {v.x, v.y, v.z});

@@ -2,6 +2,7 @@
 // quad facing an orthographic camera, lit head-on by a directional light of
 // irradiance pi, has radiance = its linear base colour (f = c / pi, E = pi).
 // The textures are generated here (PNG encoded by the builder).
+#include "../support/direct_light_render.hpp"
 #include "../support/gltf_builder.hpp"
 
 #include <photonmap/photonmap.hpp>
@@ -74,27 +75,10 @@ void head_on(GltfBuilder& b, float irradiance = kPi) {
     if (irradiance > 0.0f) b.directional_light({0, 0, 0, 1}, irradiance);
 }
 
-pm::Frame render(const pm::Scene& scene, int spp = 4) {
-    pm::PhotonSettings ps;
-    ps.global_photons = 1000;
-    ps.caustic_photons = 1000;
-    ps.global_map = pm::Toggle::off;
-    ps.caustics = pm::Toggle::off;
-    const auto maps = pm::PhotonMaps::build(scene, ps);
-    pm::RenderSettings rs;
-    rs.width = kRes;
-    rs.height = kRes;
-    rs.spp = spp;
-    rs.max_spp = spp; // uniform spp (no adaptive pass): the sample counts below are exact
-    rs.gather_rays = 1;
-    return pm::render(scene, *maps, scene.camera(0), rs);
-}
+// Uniform spp (no adaptive pass): the sample counts below are exact.
+pm::Frame render(const pm::Scene& scene, int spp = 4) { return pm::test::render_without_maps(scene, kRes, spp); }
+using pm::test::pixel;
 
-glm::vec3 pixel(const pm::Image& img, int x, int y) {
-    const std::size_t i = 3 * (std::size_t(y) * std::size_t(img.width) + std::size_t(x));
-    return {img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
-}
-// Block (bx, by) of an n x n grid over the frame: its centre pixel.
 glm::vec3 block(const pm::Image& img, int bx, int by, int n = kBlocks) {
     const int s = kRes / n;
     return pixel(img, bx * s + s / 2, by * s + s / 2);
