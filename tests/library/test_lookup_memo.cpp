@@ -1,6 +1,6 @@
-// The per-pixel memo of record blends (src/render/lookup_memo.hpp): it
-// answers only inside a pixel's scope, for the same source, within its reuse
-// distance and normal cut-off, and forgets everything when the pixel ends.
+// The per-block memo of record blends (src/render/lookup_memo.hpp): it
+// answers only inside a block's scope, for the same source, within its reuse
+// distance and normal cut-off, and forgets everything when the block ends.
 #include "render/lookup_memo.hpp"
 
 #include <glm/geometric.hpp>
@@ -13,8 +13,8 @@ using pm::detail::LookupMemo;
 const glm::vec3 kUp(0.0f, 1.0f, 0.0f);
 const int kSourceA = 0, kSourceB = 1; // two distinct addresses stand for two caches
 
-TEST(LookupMemo, ReusesWithinAPixelNearbyOnly) {
-    const LookupMemo::PixelScope pixel;
+TEST(LookupMemo, ReusesWithinABlockNearbyOnly) {
+    const LookupMemo::Scope block;
     const glm::vec3 p(1.0f, 0.0f, 2.0f), value(0.5f, 0.25f, 0.125f);
     const float radius = 0.4f; // reuse within kReuse * 0.4
     LookupMemo::keep(&kSourceA, p, kUp, radius, value);
@@ -27,23 +27,23 @@ TEST(LookupMemo, ReusesWithinAPixelNearbyOnly) {
     EXPECT_FALSE(LookupMemo::find(&kSourceA, p, tilted).has_value());
 }
 
-TEST(LookupMemo, ForgetsWhenThePixelEnds) {
+TEST(LookupMemo, ForgetsWhenTheBlockEnds) {
     const glm::vec3 p(0.0f), value(1.0f);
     {
-        const LookupMemo::PixelScope pixel;
+        const LookupMemo::Scope block;
         LookupMemo::keep(&kSourceA, p, kUp, 1.0f, value);
         EXPECT_TRUE(LookupMemo::find(&kSourceA, p, kUp).has_value());
     }
-    EXPECT_FALSE(LookupMemo::find(&kSourceA, p, kUp).has_value()) << "outside any pixel";
-    const LookupMemo::PixelScope next;
-    EXPECT_FALSE(LookupMemo::find(&kSourceA, p, kUp).has_value()) << "the next pixel starts empty";
+    EXPECT_FALSE(LookupMemo::find(&kSourceA, p, kUp).has_value()) << "outside any block";
+    const LookupMemo::Scope next;
+    EXPECT_FALSE(LookupMemo::find(&kSourceA, p, kUp).has_value()) << "the next block starts empty";
     LookupMemo::keep(&kSourceA, p, kUp, 1.0f, value);
     EXPECT_TRUE(LookupMemo::find(&kSourceA, p, kUp).has_value());
 }
 
-TEST(LookupMemo, KeepsNothingOutsideAPixel) {
+TEST(LookupMemo, KeepsNothingOutsideABlock) {
     LookupMemo::keep(&kSourceA, glm::vec3(0.0f), kUp, 1.0f, glm::vec3(1.0f));
-    const LookupMemo::PixelScope pixel;
+    const LookupMemo::Scope block;
     EXPECT_FALSE(LookupMemo::find(&kSourceA, glm::vec3(0.0f), kUp).has_value());
 }
 

@@ -30,7 +30,7 @@ glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, const
     if (m_plan.record_caches && m_maps.gather_cache && m_plan[Layer::indirect]) {
         const RecordCache* cache = m_maps.gather_cache.get();
         const glm::vec3 n = s.ng_facing();
-        if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this pixel asked nearby
+        if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this block asked nearby
         float radius = 0.0f;
         const auto v = cache->lookup(s.p, n, [this](std::uint32_t i) { return gather_record(i); }, &radius);
         if (v) {
@@ -56,7 +56,7 @@ glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {
     };
     const RecordCache* cache = m_maps.caustic_cache.get();
     const glm::vec3 n = s.ng_facing();
-    if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this pixel asked nearby
+    if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this block asked nearby
     float radius = 0.0f;
     const auto v = cache->lookup(s.p, n, fill, &radius);
     // No record near: no caustic photon within the radius, so the estimate is 0 too.

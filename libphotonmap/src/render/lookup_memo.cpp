@@ -16,12 +16,12 @@ struct Entry {
     glm::vec3 value;
 };
 
-// A pixel's samples meet few distinct surfaces (direct, through the glass, ...).
+// A block's samples meet few distinct surfaces (direct, through the glass, ...).
 constexpr std::size_t kEntries = 8;
 
 struct Memo {
     bool open = false;
-    std::size_t kept = 0; // entries written this pixel (the oldest is overwritten past kEntries)
+    std::size_t kept = 0; // entries written this block (the oldest is overwritten past kEntries)
     std::array<Entry, kEntries> entries;
 };
 
@@ -29,12 +29,12 @@ thread_local Memo t_memo;
 
 } // namespace
 
-LookupMemo::PixelScope::PixelScope() {
+LookupMemo::Scope::Scope() {
     t_memo.open = true;
     t_memo.kept = 0;
 }
 
-LookupMemo::PixelScope::~PixelScope() {
+LookupMemo::Scope::~Scope() {
     t_memo.open = false;
     t_memo.kept = 0;
 }

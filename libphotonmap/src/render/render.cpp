@@ -24,6 +24,7 @@ namespace pm {
 namespace {
 
 constexpr int kTile = 16;
+constexpr int kQuad = 2; // pixels a side of the first pass's blocks of shared record blends
 
 detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps, const RenderOptions& options) {
     const Effects& fx = scene.effects();
@@ -98,17 +99,24 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
 
     // Adaptive sampling runs a second pass over the pixels the first flagged;
     // its decision reads the first pass one pixel around each pixel, so the
-    // first pass covers the region grown by one pixel (within the frame) and
-    // a region stays bit-identical to those pixels of the whole frame.
+    // first pass covers the region grown by one pixel (within the frame).
+    // The first pass also shares record blends among the samples of a 2x2
+    // quad of pixels at even whole-frame coordinates (LookupMemo), so it
+    // covers every quad it touches whole: a region stays bit-identical to
+    // those pixels of the whole frame.
     const bool adaptive = max_spp > spp;
-    const PixelRegion grown = adaptive ? PixelRegion{std::max(0, region.x0 - 1), std::max(0, region.y0 - 1),
-                                                     std::min(w, region.x1 + 1), std::min(h, region.y1 + 1)}
-                                       : region;
+    PixelRegion grown = adaptive ? PixelRegion{std::max(0, region.x0 - 1), std::max(0, region.y0 - 1),
+                                               std::min(w, region.x1 + 1), std::min(h, region.y1 + 1)}
+                                 : region;
+    grown = {grown.x0 - grown.x0 % kQuad, grown.y0 - grown.y0 % kQuad,
+             std::min(w, grown.x1 + (kQuad - grown.x1 % kQuad) % kQuad),
+             std::min(h, grown.y1 + (kQuad - grown.y1 % kQuad) % kQuad)};
     const int gw = grown.width(), gh = grown.height();
-    const int tiles_x = (rw + kTile - 1) / kTile, tiles_y = (rh + kTile - 1) / kTile;
-    const int tiles = tiles_x * tiles_y;
+    const auto tiles_of = [](const PixelRegion& r) {
+        return ((r.width() + kTile - 1) / kTile) * ((r.height() + kTile - 1) / kTile);
+    };
     detail::ProgressReporter reporter(options.progress, options.cancel, "render",
-                                      std::uint64_t(tiles) * (adaptive ? 2 : 1));
+                                      std::uint64_t(tiles_of(grown)) + (adaptive ? std::uint64_t(tiles_of(region)) : 0));
     oneapi::tbb::enumerable_thread_specific<detail::ComponentClock> clocks;
     std::atomic<std::uint64_t> non_finite{0};
     oneapi::tbb::enumerable_thread_specific<std::uint64_t> samples;
@@ -122,7 +130,6 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     };
     auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
         const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
-        const detail::LookupMemo::PixelScope memo; // record blends reused among these samples only
         const std::uint32_t pattern = detail::jitter_pattern(settings.seed, pixel, first);
         for (int b = 0; b < count; ++b) {
             const std::uint64_t index = pixel * std::uint64_t(max_spp) + std::uint64_t(first + b);
@@ -165,75 +172,80 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     // are kept for the second pass's decision (a function of the first pass
     // only, so the image does not depend on scheduling).
     std::vector<float> pass1_mean, pass1_error;
-    std::vector<PixelSum> pass1;
     if (adaptive) {
         pass1_mean.resize(std::size_t(gw) * gh);
         pass1_error.resize(std::size_t(gw) * gh);
     }
     auto grown_index = [&](int x, int y) { return std::size_t(y - grown.y0) * std::size_t(gw) + std::size_t(x - grown.x0); };
-    // Tiles of the region; with `rim`, a tile on the region's edge also takes
-    // the grown rim beside it.
-    auto for_tiles = [&](bool rim, auto&& body) {
-        oneapi::tbb::parallel_for(0, tiles, [&](int tile) {
+    // body(x0, y0, x1, y1) on each kTile-square tile of `r`, in parallel.
+    auto for_tiles = [&](const PixelRegion& r, auto&& body) {
+        const int tiles_x = (r.width() + kTile - 1) / kTile;
+        oneapi::tbb::parallel_for(0, tiles_of(r), [&](int tile) {
             reporter.check_cancel();
             detail::enable_flush_to_zero();
-            int x0 = region.x0 + (tile % tiles_x) * kTile, y0 = region.y0 + (tile / tiles_x) * kTile;
-            int x1 = std::min(region.x1, x0 + kTile), y1 = std::min(region.y1, y0 + kTile);
-            if (rim) {
-                if (x0 == region.x0) x0 = grown.x0;
-                if (y0 == region.y0) y0 = grown.y0;
-                if (x1 == region.x1) x1 = grown.x1;
-                if (y1 == region.y1) y1 = grown.y1;
-            }
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) body(x, y);
+            const int x0 = r.x0 + (tile % tiles_x) * kTile, y0 = r.y0 + (tile / tiles_x) * kTile;
+            body(x0, y0, std::min(r.x1, x0 + kTile), std::min(r.y1, y0 + kTile));
             reporter.advance(1);
         });
     };
+    // Second pass: a pixel whose own samples disagree, or whose 3x3
+    // neighbourhood differs from it by more than the target (an edge the
+    // first samples may have missed inside the pixel), takes max_spp - spp more.
+    const float target = float(settings.adaptive_error);
+    auto refine_pixel = [&](int x, int y) {
+        const std::size_t i = grown_index(x, y);
+        bool refine = pass1_error[i] > target;
+        for (int dy = -1; dy <= 1 && !refine; ++dy)
+            for (int dx = -1; dx <= 1 && !refine; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                refine = std::abs(pass1_mean[grown_index(nx, ny)] - pass1_mean[i]) > 4.0f * target;
+            }
+        if (!refine) return;
+        // Re-read the first pass's sums from the frame (mean x count).
+        PixelSum ps;
+        ps.taken = spp;
+        ps.finite = spp; // the stored mean already is per finite sample
+        const std::size_t o = out_index(x, y);
+        auto get = [&](Layer l) {
+            const auto& img = frame.layers[std::size_t(l)];
+            if (!img) return glm::vec3(0.0f);
+            return glm::vec3(img->rgb[o], img->rgb[o + 1], img->rgb[o + 2]) * float(spp);
+        };
+        for (Layer l : kAllLayers)
+            if (l != Layer::combined) ps.sum[l] = get(l);
+        const detail::LookupMemo::Scope memo; // blends reused among this pixel's new samples
+        sample_pixel(x, y, spp, max_spp - spp, ps, clocks.local());
+        samples.local() += std::uint64_t(max_spp - spp);
+        put_pixel(x, y, ps);
+    };
+    static_assert(kTile % kQuad == 0, "a tile of the first pass holds whole quads");
     detail::run_in_arena(options.threads, [&] {
-        for_tiles(adaptive, [&](int x, int y) {
-            PixelSum ps;
-            sample_pixel(x, y, 0, spp, ps, clocks.local());
-            if (in_region(x, y)) {
-                samples.local() += std::uint64_t(ps.taken);
-                put_pixel(x, y, ps);
-            }
-            if (adaptive) {
-                const std::size_t i = grown_index(x, y);
-                pass1_mean[i] = float(ps.mean);
-                pass1_error[i] = ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
-            }
+        for_tiles(grown, [&](int x0, int y0, int x1, int y1) {
+            for (int qy = y0; qy < y1; qy += kQuad)
+                for (int qx = x0; qx < x1; qx += kQuad) {
+                    const detail::LookupMemo::Scope memo; // blends reused within this quad
+                    for (int y = qy; y < std::min(qy + kQuad, y1); ++y)
+                        for (int x = qx; x < std::min(qx + kQuad, x1); ++x) {
+                            PixelSum ps;
+                            sample_pixel(x, y, 0, spp, ps, clocks.local());
+                            if (in_region(x, y)) {
+                                samples.local() += std::uint64_t(ps.taken);
+                                put_pixel(x, y, ps);
+                            }
+                            if (adaptive) {
+                                const std::size_t i = grown_index(x, y);
+                                pass1_mean[i] = float(ps.mean);
+                                pass1_error[i] =
+                                    ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
+                            }
+                        }
+                }
         });
         if (!adaptive) return;
-        // Second pass: a pixel whose own samples disagree, or whose 3x3
-        // neighbourhood differs from it by more than the target (an edge the
-        // first samples may have missed inside the pixel), takes max_spp - spp more.
-        const float target = float(settings.adaptive_error);
-        for_tiles(false, [&](int x, int y) {
-            const std::size_t i = grown_index(x, y);
-            bool refine = pass1_error[i] > target;
-            for (int dy = -1; dy <= 1 && !refine; ++dy)
-                for (int dx = -1; dx <= 1 && !refine; ++dx) {
-                    const int nx = x + dx, ny = y + dy;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                    refine = std::abs(pass1_mean[grown_index(nx, ny)] - pass1_mean[i]) > 4.0f * target;
-                }
-            if (!refine) return;
-            // Re-read the first pass's sums from the frame (mean x count).
-            PixelSum ps;
-            ps.taken = spp;
-            ps.finite = spp; // the stored mean already is per finite sample
-            const std::size_t o = out_index(x, y);
-            auto get = [&](Layer l) {
-                const auto& img = frame.layers[std::size_t(l)];
-                if (!img) return glm::vec3(0.0f);
-                return glm::vec3(img->rgb[o], img->rgb[o + 1], img->rgb[o + 2]) * float(spp);
-            };
-            for (Layer l : kAllLayers)
-                if (l != Layer::combined) ps.sum[l] = get(l);
-            sample_pixel(x, y, spp, max_spp - spp, ps, clocks.local());
-            samples.local() += std::uint64_t(max_spp - spp);
-            put_pixel(x, y, ps);
+        for_tiles(region, [&](int x0, int y0, int x1, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) refine_pixel(x, y);
         });
     });
     reporter.finish();
