@@ -28,6 +28,7 @@ add_library(photonmap SHARED
   src/gltf/gltf_environment.cpp
   src/gltf/gltf_image_check.cpp
   src/gltf/gltf_input.cpp
+  src/gltf/gltf_instances.cpp
   src/gltf/gltf_instanced_triangles.cpp
   src/gltf/gltf_loader.cpp
   src/gltf/gltf_model.cpp

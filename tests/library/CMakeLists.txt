@@ -7,6 +7,7 @@ add_executable(library_tests
   test_determinism.cpp
   test_effects.cpp
   test_gltf_bsdf.cpp
+  test_gltf_instancing.cpp
   test_gltf_orientation.cpp
   test_glossy_environment_mis.cpp
   test_glossy_mis.cpp

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <vector>
 
 namespace pm::detail {
@@ -42,6 +43,17 @@ std::uint64_t mesh_triangles(const Json* accessors, const Json& mesh) {
 
 } // namespace
 
+std::uint64_t mesh_instances(const Json& doc, const Json& node) {
+    const Json* ext = member(node, "extensions");
+    const Json* inst = ext ? member(*ext, "EXT_mesh_gpu_instancing") : nullptr;
+    const Json* attributes = inst ? member(*inst, "attributes") : nullptr;
+    if (!attributes || !attributes->is_object()) return 1;
+    const Json* accessors = member(doc, "accessors");
+    std::uint64_t n = 0;
+    for (const char* name : {"TRANSLATION", "ROTATION", "SCALE"}) n = std::max(n, count_of(accessors, member(*attributes, name)));
+    return n;
+}
+
 std::uint64_t instanced_triangles(const Json& doc) {
     const Json* accessors = member(doc, "accessors");
     const Json* meshes = member(doc, "meshes");
@@ -53,8 +65,12 @@ std::uint64_t instanced_triangles(const Json& doc) {
     for (const Json& n : *nodes) {
         const Json* mesh = member(n, "mesh");
         if (!mesh || !mesh->is_number_unsigned()) continue;
-        if (const std::uint64_t m = mesh->get<std::uint64_t>(); m < per_mesh.size()) total += per_mesh[m];
-        if (total > (std::uint64_t(1) << 62)) break;
+        constexpr std::uint64_t cap = std::uint64_t(1) << 62;
+        if (const std::uint64_t m = mesh->get<std::uint64_t>(); m < per_mesh.size()) {
+            const std::uint64_t copies = mesh_instances(doc, n);
+            total += copies == 0 || per_mesh[m] <= cap / copies ? per_mesh[m] * copies : cap;
+        }
+        if (total > cap) break;
     }
     return total;
 }

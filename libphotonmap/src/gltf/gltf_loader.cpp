@@ -2,6 +2,7 @@
 
 #include "gltf_accessor.hpp"
 #include "gltf_environment.hpp"
+#include "gltf_instances.hpp"
 #include "gltf_model.hpp"
 #include "gltf_tangents.hpp"
 #include "gltf_textures.hpp"
@@ -215,8 +216,15 @@ private:
         const std::string named = where + (node.name.empty() ? "" : " '" + node.name + "'");
         const glm::mat4 world = parent * at_element(path, [&] { return local_transform(node, named); });
 
-        if (node.mesh >= 0) add_mesh(node.mesh, world, named, path);
-        else if (node.mesh < -1) fail(path + ".mesh", named + ": mesh " + std::to_string(node.mesh) + " out of range");
+        if (node.mesh >= 0) {
+            if (const auto* e = extension(node.extensions, "EXT_mesh_gpu_instancing")) {
+                const std::vector<glm::mat4> instances = read_instance_transforms(m_model, *e, path);
+                for (std::size_t i = 0; i < instances.size(); ++i)
+                    add_mesh(node.mesh, world * instances[i], named + " instance " + std::to_string(i), path);
+            } else {
+                add_mesh(node.mesh, world, named, path);
+            }
+        } else if (node.mesh < -1) fail(path + ".mesh", named + ": mesh " + std::to_string(node.mesh) + " out of range");
         if (node.camera >= 0) add_camera(node.camera, world, named, path);
         if (const auto* e = extension(node.extensions, "KHR_lights_punctual")) add_light(*e, world, named, path);
 

@@ -1,6 +1,7 @@
 // Nodes (transforms, references, node-level extensions), the node hierarchy
 // (one parent per node, no loops), scenes and skins.
 #include "gltf_validation_context.hpp"
+#include "gltf_instanced_triangles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -344,8 +345,14 @@ void check_nodes_and_scenes(Context& ctx) {
         if (seen[n]) continue;
         seen[n] = 1;
         if (nodes[n].mesh >= 0) {
-            total.triangles = add_capped(total.triangles, sizes[std::size_t(nodes[n].mesh)].triangles);
-            total.vertices = add_capped(total.vertices, sizes[std::size_t(nodes[n].mesh)].vertices);
+            // EXT_mesh_gpu_instancing: the builder copies the mesh per instance.
+            const Json* node = ctx.item("nodes", n);
+            const std::int64_t copies =
+                node ? std::int64_t(std::min<std::uint64_t>(mesh_instances(*ctx.root, *node), std::uint64_t(1) << 62)) : 1;
+            const MeshSize& m = sizes[std::size_t(nodes[n].mesh)];
+            for (auto [sum, each] : {std::pair{&total.triangles, m.triangles}, std::pair{&total.vertices, m.vertices}})
+                *sum = add_capped(*sum, copies > 0 && each > (std::int64_t(1) << 62) / copies ? std::int64_t(1) << 62
+                                                                                             : each * copies);
         }
         for (std::int64_t c : nodes[n].children) stack.push_back(c);
     }
