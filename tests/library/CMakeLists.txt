@@ -28,6 +28,7 @@ add_executable(library_tests
   test_textures.cpp
   test_winding.cpp
   test_tonemap.cpp
+  test_unlit.cpp
   test_errors.cpp
 )
 target_link_libraries(library_tests PRIVATE photonmap_internal nlohmann_json::nlohmann_json GTest::gtest_main)

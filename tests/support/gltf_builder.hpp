@@ -207,7 +207,7 @@ public:
         }
         doc["extensionsUsed"] = {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
                                  "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
-                                 "KHR_texture_transform", "EXT_mesh_gpu_instancing"};
+                                 "KHR_texture_transform", "EXT_mesh_gpu_instancing", "KHR_materials_unlit"};
         // glTF arrays must not be empty (a scene without cameras has no "cameras").
         for (auto it = doc.begin(); it != doc.end();) it = it->is_array() && it->empty() ? doc.erase(it) : std::next(it);
         return doc.dump();

@@ -22,6 +22,10 @@ struct Material {
     glm::vec3 sigma_a{0.0f};         // Beer-Lambert absorption inside solids, per metre (from attenuation)
     glm::vec3 emission{0.0f};        // emitted radiance W/(sr m^2) (emissiveFactor x strength)
     bool double_sided = false;
+    // KHR_materials_unlit: seen in its base colour (x texture x vertex colour)
+    // as emitted radiance, scattering nothing and lighting nothing (no light
+    // source: no photons, no next-event estimation); nominal d = s = t = 0.
+    bool unlit = false;
 
     // The method's d / s / t at normal incidence, derived from the factors:
     // per channel d + s + t <= 1. Not used for shading.

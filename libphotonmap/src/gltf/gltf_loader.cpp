@@ -191,6 +191,7 @@ private:
                 in.specular_factor = float(number(*e, "specularFactor", 1.0));
                 in.specular_color = vec3_or(*e, "specularColorFactor", glm::vec3(1.0f));
             }
+            in.unlit = extension(src.extensions, "KHR_materials_unlit") != nullptr;
             if (in.ior == 0.0f) in.ior = 1.0f; // KHR_materials_ior: 0 is the "no refraction" special value
             m_out.materials.push_back(
                 at_element(index_path("materials", i), [&] { return map_gltf_material(in, where, m_out.warnings); }));

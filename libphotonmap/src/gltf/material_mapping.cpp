@@ -79,6 +79,15 @@ Material map_gltf_material(const GltfMaterialInput& in, const std::string& where
     m.emission = clamp_warn(in.emissive, 0.0f, 1.0f, where + ": emissiveFactor", warnings) * strength;
 
     m.nominal = nominal_dst(params_from_factors(m));
+    if (in.unlit) {
+        // Only the base colour (and alpha) counts: it is shown, not lit (make_unlit).
+        m.unlit = true;
+        m.emission = glm::vec3(0.0f);
+        m.nominal = {};
+        if (in.emissive != glm::vec3(0.0f) || in.transmission > 0.0f)
+            warnings.push_back(where + ": KHR_materials_unlit shows the base colour only; emission and transmission ignored");
+        return m;
+    }
     if (m.is_transmissive() && roughness >= kSmoothRoughness)
         warnings.push_back(where + ": rough transmission is rendered as smooth refraction");
     return m;

@@ -27,6 +27,7 @@ struct GltfMaterialInput {
     glm::vec3 emissive{0.0f};
     float emissive_strength = 1.0f;
     bool double_sided = false;
+    bool unlit = false; // KHR_materials_unlit present
 };
 
 // Out-of-range inputs are clamped with a message in `warnings` naming `where`.

@@ -87,19 +87,22 @@ Effects analyse_effects(const SceneData& scene) {
         fx.area_lights |= l.type == LightType::area;
         fx.environment_light |= l.type == LightType::environment;
     }
-    bool any_diffuse = false, any_specular = false, any_glossy = false, any_transmissive = false, any_medium = false;
+    bool any_diffuse = false, any_specular = false, any_glossy = false, any_transmissive = false, any_medium = false,
+         any_unlit = false;
     for (const TriangleMesh& mesh : scene.meshes) {
         const Material& m = scene.materials[mesh.material];
         any_diffuse |= m.is_diffuse();
         any_specular |= m.is_specular();
         any_glossy |= m.is_glossy();
         any_transmissive |= m.is_transmissive();
+        any_unlit |= m.unlit;
         // Clear solids (sigma_a = 0) attenuate nothing: tracking them alone would be wasted work.
         any_medium |= bounds_medium(m) && (m.sigma_a.x > 0.0f || m.sigma_a.y > 0.0f || m.sigma_a.z > 0.0f);
     }
 
     fx.emission = fx.area_lights ? yes("emissive geometry present: area lights are sampled")
-                                 : no("no emissive geometry");
+                  : any_unlit   ? yes("unlit surface present (KHR_materials_unlit): its base colour is seen as emitted")
+                                : no("no emissive geometry");
     fx.environment = !fx.environment_light ? no("no environment light")
                      : scene.default_light ? yes("the default light: a uniform white environment (the scene has no light)")
                      : yes("environment light " + scene.environment->name() + ": importance sampled, seen by escaping rays");

@@ -24,6 +24,16 @@ struct ShadingParams {
     bool double_sided = false;
 };
 
+// KHR_materials_unlit (Material::unlit), applied after textures: the base
+// colour becomes emitted radiance and every lobe goes black.
+inline void make_unlit(ShadingParams& p) {
+    p.emission = p.base_color;
+    p.base_color = glm::vec3(0.0f);
+    p.metallic = 0.0f;
+    p.specular_factor = 0.0f;
+    p.transmission = 0.0f;
+}
+
 // The material's factors alone (no textures).
 inline ShadingParams params_from_factors(const Material& m) {
     ShadingParams p;

@@ -49,6 +49,7 @@ inline Surface make_surface(const SceneData& scene, const Ray& ray, const Hit& h
     s.params = params_from_factors(*s.material);
     // Textures and vertex colours multiply the factors; the normal map bends ns.
     s.ns = apply_surface_textures(scene, mesh, ray, hit, s.ng, s.ns, s.params);
+    if (s.material->unlit) make_unlit(s.params);
     return s;
 }
 
