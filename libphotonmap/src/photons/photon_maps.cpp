@@ -12,6 +12,7 @@
 #include <oneapi/tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <chrono>
 
 namespace pm {
@@ -67,10 +68,17 @@ IrradiancePoints precompute_irradiance(const PhotonMapsData& data, const std::ve
     const std::size_t stride = std::size_t(data.settings.irradiance_stride);
     const std::size_t n = (global.size() + stride - 1) / stride;
     std::vector<IrradiancePoint> points(n);
+    // Estimated in tree order, not the tracer's: consecutive queries then
+    // visit the same leaves (the same values, each depends on its point alone).
+    std::vector<std::uint32_t> by_slot(n);
+    for (std::size_t i = 0; i < n; ++i) by_slot[i] = std::uint32_t(i);
+    std::sort(by_slot.begin(), by_slot.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return slot_of_input[a * stride] < slot_of_input[b * stride]; });
     ProgressReporter reporter(options.progress, options.cancel, "irradiance precompute", n);
     oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, n, 1024), [&](auto range) {
         reporter.check_cancel();
-        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+        for (std::size_t j = range.begin(); j < range.end(); ++j) {
+            const std::size_t i = by_slot[j];
             const std::uint32_t slot = slot_of_input[i * stride];
             EstimateQuery q{global.position(slot), global.normal(slot), std::size_t(data.settings.global_k),
                             data.global_radius};
