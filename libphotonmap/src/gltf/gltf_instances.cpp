@@ -1,7 +1,7 @@
 #include "gltf_instances.hpp"
 
 #include "gltf_accessor.hpp"
-#include <photonmap/error.hpp>
+#include "gltf_element_error.hpp"
 
 #include <tiny_gltf.h>
 
@@ -14,10 +14,6 @@
 namespace pm::detail {
 
 namespace {
-
-[[noreturn]] void fail(const std::string& element, const std::string& message) {
-    throw SceneError(message, ErrorLocation{"", element});
-}
 
 struct Attribute {
     int accessor = -1;
@@ -33,21 +29,16 @@ std::optional<Attribute> attribute(const tinygltf::Value& attributes, const char
     return Attribute{index, path + " → accessors[" + std::to_string(index) + "]"};
 }
 
-// Reads the attribute as elements of `width` floats, checking the count.
+// Reads the attribute (its errors name it), checking its count against the others'.
 template <class Read>
 auto read_checked(const Attribute& a, std::size_t& count, bool& counted, Read read) {
-    try {
-        auto values = read();
-        if (counted && values.size() != count)
-            fail(a.path, a.path + ": " + std::to_string(values.size()) + " instances, other attributes have " +
-                             std::to_string(count));
-        count = values.size();
-        counted = true;
-        return values;
-    } catch (const SceneError& e) {
-        if (!e.where().element.empty()) throw;
-        fail(a.path, e.what());
-    }
+    auto values = at_element(a.path, read);
+    if (counted && values.size() != count)
+        fail(a.path, a.path + ": " + std::to_string(values.size()) + " instances, other attributes have " +
+                         std::to_string(count));
+    count = values.size();
+    counted = true;
+    return values;
 }
 
 } // namespace

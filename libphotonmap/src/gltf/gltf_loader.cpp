@@ -1,6 +1,7 @@
 #include "gltf_loader.hpp"
 
 #include "gltf_accessor.hpp"
+#include "gltf_element_error.hpp"
 #include "gltf_environment.hpp"
 #include "gltf_instances.hpp"
 #include "gltf_model.hpp"
@@ -53,23 +54,6 @@ glm::vec3 vec3_or(const tinygltf::Value& obj, const char* key, glm::vec3 fallbac
 const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* name) {
     const auto it = map.find(name);
     return it == map.end() ? nullptr : &it->second;
-}
-
-// Errors of the builder carry the element as validator errors do
-// (Error::where().element, a JSON path), so callers need not parse what().
-[[noreturn]] void fail(const std::string& element, const std::string& message) {
-    throw SceneError(message, ErrorLocation{"", element});
-}
-
-// Runs `read`; a SceneError without an element gets `element`.
-template <class Read>
-auto at_element(const std::string& element, Read read) {
-    try {
-        return read();
-    } catch (const SceneError& e) {
-        if (!e.where().element.empty()) throw;
-        fail(element, e.what());
-    }
 }
 
 std::string index_path(const char* collection, std::size_t i) {
