@@ -203,10 +203,14 @@ Forest make_forest(const std::vector<NodeInfo>& nodes, const std::vector<std::in
     return f;
 }
 
-// a + b for non-negative sizes, stopping at 2^62.
+// a + b and a x b for non-negative sizes, stopping at 2^62.
 std::int64_t add_capped(std::int64_t a, std::int64_t b) {
     constexpr std::int64_t cap = std::int64_t(1) << 62;
     return a >= cap - std::min(b, cap) ? cap : a + b;
+}
+std::int64_t mul_capped(std::int64_t a, std::int64_t b) {
+    constexpr std::int64_t cap = std::int64_t(1) << 62;
+    return b > 0 && a > cap / b ? cap : a * b;
 }
 
 // Upper bounds of what the scene builder makes of a mesh, per instance.
@@ -350,9 +354,8 @@ void check_nodes_and_scenes(Context& ctx) {
             const std::int64_t copies =
                 node ? std::int64_t(std::min<std::uint64_t>(mesh_instances(*ctx.root, *node), std::uint64_t(1) << 62)) : 1;
             const MeshSize& m = sizes[std::size_t(nodes[n].mesh)];
-            for (auto [sum, each] : {std::pair{&total.triangles, m.triangles}, std::pair{&total.vertices, m.vertices}})
-                *sum = add_capped(*sum, copies > 0 && each > (std::int64_t(1) << 62) / copies ? std::int64_t(1) << 62
-                                                                                             : each * copies);
+            total.triangles = add_capped(total.triangles, mul_capped(m.triangles, copies));
+            total.vertices = add_capped(total.vertices, mul_capped(m.vertices, copies));
         }
         for (std::int64_t c : nodes[n].children) stack.push_back(c);
     }
