@@ -219,6 +219,19 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         samples.local() += std::uint64_t(max_spp - spp);
         put_pixel(x, y, ps);
     };
+    auto first_pass_pixel = [&](int x, int y) {
+        PixelSum ps;
+        sample_pixel(x, y, 0, spp, ps, clocks.local());
+        if (in_region(x, y)) {
+            samples.local() += std::uint64_t(ps.taken);
+            put_pixel(x, y, ps);
+        }
+        if (adaptive) {
+            const std::size_t i = grown_index(x, y);
+            pass1_mean[i] = float(ps.mean);
+            pass1_error[i] = ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
+        }
+    };
     static_assert(kTile % kQuad == 0, "a tile of the first pass holds whole quads");
     detail::run_in_arena(options.threads, [&] {
         for_tiles(grown, [&](int x0, int y0, int x1, int y1) {
@@ -226,20 +239,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                 for (int qx = x0; qx < x1; qx += kQuad) {
                     const detail::LookupMemo::Scope memo; // blends reused within this quad
                     for (int y = qy; y < std::min(qy + kQuad, y1); ++y)
-                        for (int x = qx; x < std::min(qx + kQuad, x1); ++x) {
-                            PixelSum ps;
-                            sample_pixel(x, y, 0, spp, ps, clocks.local());
-                            if (in_region(x, y)) {
-                                samples.local() += std::uint64_t(ps.taken);
-                                put_pixel(x, y, ps);
-                            }
-                            if (adaptive) {
-                                const std::size_t i = grown_index(x, y);
-                                pass1_mean[i] = float(ps.mean);
-                                pass1_error[i] =
-                                    ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
-                            }
-                        }
+                        for (int x = qx; x < std::min(qx + kQuad, x1); ++x) first_pass_pixel(x, y);
                 }
         });
         if (!adaptive) return;
