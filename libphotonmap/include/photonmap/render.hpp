@@ -39,6 +39,16 @@ struct RenderOptions {
     // view needs). Off: the frame has no photons layer.
     bool photons_view = true;
     bool aux_layers = false; // also fill Frame::aux (albedo, normal, depth)
+    // Stopping rules. After the settings' passes, rounds of spp more samples
+    // in every pixel are added while the frame's estimated error
+    // (Frame::error) is above target_error (> 0), and while the next round,
+    // predicted from the last one, ends within time_budget seconds (> 0) of
+    // the start. Either may be used alone; Frame::stopped_by says which rule
+    // ended it. The image is a function of the rounds taken, so the same
+    // rounds give the same image whatever the thread count.
+    double target_error = 0.0;
+    double time_budget = 0.0;
+    int max_rounds = 64;
 };
 
 // L = emitted + I1 direct + I2 specular/glossy + I3 caustics + I4 indirect

@@ -40,6 +40,17 @@ const Image& Frame::layer(Layer l) const {
     return *img;
 }
 
+const char* to_string(StopRule r) {
+    switch (r) {
+    case StopRule::samples: return "samples";
+    case StopRule::target_error: return "target_error";
+    case StopRule::time_budget: return "time_budget";
+    case StopRule::error_floor: return "error_floor";
+    case StopRule::round_limit: return "round_limit";
+    }
+    return "samples";
+}
+
 std::string to_string(Toggle t) {
     switch (t) {
     case Toggle::automatic: return "auto";

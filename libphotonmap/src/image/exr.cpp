@@ -114,6 +114,11 @@ void add_metadata(Imf::Header& header, const Frame& frame, const ExrMetadata& me
     add_settings(header, "photonmap.render", to_json(frame.settings));
     if (meta.photons) add_settings(header, "photonmap.photons", to_json(*meta.photons));
     header.insert("photonmap.seed", Imf::StringAttribute(std::to_string(frame.settings.seed))); // u64, exact
+    // The frame's estimate of its own RMSE against the converged image (Frame::error).
+    header.insert("photonmap.error.rmse", Imf::DoubleAttribute(frame.error.rmse));
+    header.insert("photonmap.error.noise", Imf::DoubleAttribute(frame.error.noise));
+    header.insert("photonmap.error.photon_map", Imf::DoubleAttribute(frame.error.photon_map));
+    header.insert("photonmap.stopped_by", Imf::StringAttribute(to_string(frame.stopped_by)));
     for (const PhaseTimings* timings : {&meta.timings, &frame.timings})
         for (const auto& [phase, seconds] : *timings)
             header.insert("photonmap.time." + phase, Imf::DoubleAttribute(seconds));

@@ -3,6 +3,7 @@
 #include "camera_rays.hpp"
 #include "aux_layers.hpp"
 #include "integrator.hpp"
+#include "error_estimate.hpp"
 #include "lookup_memo.hpp"
 #include "../sampling/warps.hpp"
 #include "../core/progress_reporter.hpp"
@@ -121,19 +122,21 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     std::atomic<std::uint64_t> non_finite{0};
     oneapi::tbb::enumerable_thread_specific<std::uint64_t> samples;
 
-    // Samples [first, first + count) of a pixel, stratified among themselves.
+    // Samples [first, first + count) of a pixel, stratified among themselves;
+    // sample b draws from stream base + b of `domain`.
     struct PixelSum {
         detail::LayerSample sum;
         int taken = 0;
         int finite = 0; // taken minus the non-finite ones: the divisor
-        double mean = 0.0, m2 = 0.0; // Welford over the samples' mean channel
+        double mean = 0.0, m2 = 0.0; // Welford over the samples' mean channel (adaptive decision)
     };
-    auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
+    auto sample_stream = [&](int x, int y, int first, int count, detail::RngDomain domain, std::uint64_t base,
+                             PixelSum& ps, detail::ComponentClock& clock) {
         const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
         const std::uint32_t pattern = detail::jitter_pattern(settings.seed, pixel, first);
         for (int b = 0; b < count; ++b) {
-            const std::uint64_t index = pixel * std::uint64_t(max_spp) + std::uint64_t(first + b);
-            detail::Rng rng(settings.seed, detail::RngDomain::pixels, index);
+            const std::uint64_t index = base + std::uint64_t(b);
+            detail::Rng rng(settings.seed, domain, index);
             const glm::vec2 j = detail::pixel_jitter(rng, b, count, pattern);
             clock.active = index % detail::ComponentClock::kClockEvery == 0; // sampled timers
             const detail::LayerSample ls = integrator.sample(cameras.ray(x + j.x, y + j.y), rng, clock);
@@ -152,10 +155,14 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             ps.m2 += d * (v - ps.mean);
         }
     };
-    auto in_region = [&](int x, int y) { return x >= region.x0 && x < region.x1 && y >= region.y0 && y < region.y1; };
-    auto out_index = [&](int x, int y) {
-        return (std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0)) * 3;
+    auto sample_pixel = [&](int x, int y, int first, int count, PixelSum& ps, detail::ComponentClock& clock) {
+        const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+        sample_stream(x, y, first, count, detail::RngDomain::pixels, pixel * std::uint64_t(max_spp) + std::uint64_t(first),
+                      ps, clock);
     };
+    auto in_region = [&](int x, int y) { return x >= region.x0 && x < region.x1 && y >= region.y0 && y < region.y1; };
+    auto out_pixel = [&](int x, int y) { return std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0); };
+    auto out_index = [&](int x, int y) { return out_pixel(x, y) * 3; };
     auto put_pixel = [&](int x, int y, const PixelSum& ps) {
         const float inv = ps.finite > 0 ? 1.0f / float(ps.finite) : 0.0f;
         const std::size_t o = out_index(x, y);
@@ -168,6 +175,26 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         };
         for (Layer l : kAllLayers) put(l, l == Layer::combined ? combined(ps.sum) : ps.sum[l]);
     };
+    // Each region pixel's finite samples so far (the divisor later passes
+    // extend) and whether the adaptive pass refined it (which a probe of the
+    // error estimate repeats).
+    struct PixelCount {
+        int finite = 0;
+        bool refined = false;
+    };
+    std::vector<PixelCount> counts(std::size_t(rw) * rh);
+    // A pixel's sums so far, read back from the frame (mean x finite count),
+    // to which more samples are added.
+    auto resume_pixel = [&](int x, int y, PixelSum& ps) {
+        const int n = counts[out_pixel(x, y)].finite;
+        ps.taken = ps.finite = n;
+        const std::size_t o = out_index(x, y);
+        for (Layer l : kAllLayers) {
+            const auto& img = frame.layers[std::size_t(l)];
+            if (l != Layer::combined && img)
+                ps.sum[l] = glm::vec3(img->rgb[o], img->rgb[o + 1], img->rgb[o + 2]) * float(n);
+        }
+    };
     // First pass: spp samples everywhere; the mean and its standard error
     // are kept for the second pass's decision (a function of the first pass
     // only, so the image does not depend on scheduling).
@@ -178,14 +205,16 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     }
     auto grown_index = [&](int x, int y) { return std::size_t(y - grown.y0) * std::size_t(gw) + std::size_t(x - grown.x0); };
     // body(x0, y0, x1, y1) on each kTile-square tile of `r`, in parallel.
-    auto for_tiles = [&](const PixelRegion& r, auto&& body) {
+    // Passes past the planned two (the error estimate, a stopping rule's
+    // rounds) check for cancellation without counting as progress.
+    auto for_tiles = [&](const PixelRegion& r, auto&& body, bool progress = true) {
         const int tiles_x = (r.width() + kTile - 1) / kTile;
         oneapi::tbb::parallel_for(0, tiles_of(r), [&](int tile) {
             reporter.check_cancel();
             detail::enable_flush_to_zero();
             const int x0 = r.x0 + (tile % tiles_x) * kTile, y0 = r.y0 + (tile / tiles_x) * kTile;
-            body(x0, y0, std::min(r.x1, x0 + kTile), std::min(r.y1, y0 + kTile));
-            reporter.advance(1);
+            body(tile, x0, y0, std::min(r.x1, x0 + kTile), std::min(r.y1, y0 + kTile));
+            if (progress) reporter.advance(1);
         });
     };
     // Second pass: a pixel whose own samples disagree, or whose 3x3
@@ -202,22 +231,13 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                 refine = std::abs(pass1_mean[grown_index(nx, ny)] - pass1_mean[i]) > 4.0f * target;
             }
         if (!refine) return;
-        // Re-read the first pass's sums from the frame (mean x count).
         PixelSum ps;
-        ps.taken = spp;
-        ps.finite = spp; // the stored mean already is per finite sample
-        const std::size_t o = out_index(x, y);
-        auto get = [&](Layer l) {
-            const auto& img = frame.layers[std::size_t(l)];
-            if (!img) return glm::vec3(0.0f);
-            return glm::vec3(img->rgb[o], img->rgb[o + 1], img->rgb[o + 2]) * float(spp);
-        };
-        for (Layer l : kAllLayers)
-            if (l != Layer::combined) ps.sum[l] = get(l);
+        resume_pixel(x, y, ps);
         const detail::LookupMemo::Scope memo; // blends reused among this pixel's new samples
         sample_pixel(x, y, spp, max_spp - spp, ps, clocks.local());
         samples.local() += std::uint64_t(max_spp - spp);
         put_pixel(x, y, ps);
+        counts[out_pixel(x, y)] = {ps.finite, true};
     };
     auto first_pass_pixel = [&](int x, int y) {
         PixelSum ps;
@@ -225,6 +245,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         if (in_region(x, y)) {
             samples.local() += std::uint64_t(ps.taken);
             put_pixel(x, y, ps);
+            counts[out_pixel(x, y)].finite = ps.finite;
         }
         if (adaptive) {
             const std::size_t i = grown_index(x, y);
@@ -232,9 +253,90 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             pass1_error[i] = ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
         }
     };
+    // A round of a stopping rule: spp more samples in every pixel, from
+    // streams of their own (round r, pixel, sample).
+    const int round_spp = std::max(1, spp);
+    auto round_pixel = [&](int round, int x, int y) {
+        PixelSum ps;
+        resume_pixel(x, y, ps);
+        const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+        const std::uint64_t base = (std::uint64_t(round - 1) * std::uint64_t(w) * std::uint64_t(h) + pixel) *
+                                   std::uint64_t(round_spp);
+        const detail::LookupMemo::Scope memo;
+        sample_stream(x, y, max_spp + (round - 1) * round_spp, round_spp, detail::RngDomain::sample_rounds, base, ps,
+                      clocks.local());
+        samples.local() += std::uint64_t(round_spp);
+        put_pixel(x, y, ps);
+        counts[out_pixel(x, y)].finite = ps.finite;
+    };
+    // The noise term of the error estimate: at probe pixels (one in
+    // kProbeEvery, picked by a hash of the pixel's index; every pixel of a
+    // small region) a second, independent estimate with the same structure
+    // as the pixel's own (its first pass, its adaptive batch if it was
+    // refined, the rounds) is taken from streams of its own. The two are
+    // independent draws of one estimator, so half their squared difference
+    // estimates the variance of the pixel's value, stratification included
+    // (which the spread of a pixel's samples would overstate).
+    struct Probe {
+        int x = 0, y = 0;
+        PixelSum b;       // the second estimate's sums
+        int batches = 0;  // sample batches replicated so far
+        double d2 = 0.0;  // mean over channels of (pixel - second estimate)^2
+        bool valid = false;
+    };
+    std::vector<Probe> probes;
+    {
+        const bool all = std::uint64_t(rw) * std::uint64_t(rh) < 64ull * detail::kProbeEvery;
+        for (int y = region.y0; y < region.y1; ++y)
+            for (int x = region.x0; x < region.x1; ++x)
+                if (all || detail::is_probe_pixel(settings.seed, std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x)))
+                    probes.push_back({x, y});
+    }
+    // The probe's batches follow the pixel's: 0 the first pass, 1 the
+    // adaptive batch (refined pixels), then one per round.
+    auto probe_batch = [&](Probe& pr, int batch, detail::ComponentClock& clock) {
+        const std::uint64_t pixel = std::uint64_t(pr.y) * std::uint64_t(w) + std::uint64_t(pr.x);
+        const std::uint64_t base = pixel << 24;
+        int first = 0, count = spp;
+        if (batch == 1) first = spp, count = max_spp - spp;
+        else if (batch >= 2) first = max_spp + (batch - 2) * round_spp, count = round_spp;
+        const detail::LookupMemo::Scope memo;
+        sample_stream(pr.x, pr.y, (1 << 20) + first, count, detail::RngDomain::error_probes, base + std::uint64_t(first),
+                      pr.b, clock);
+    };
+    auto update_probe = [&](Probe& pr, int rounds_taken) {
+        detail::ComponentClock& clock = clocks.local();
+        const PixelCount& pc = counts[out_pixel(pr.x, pr.y)];
+        if (pr.batches == 0) {
+            probe_batch(pr, 0, clock);
+            if (pc.refined) probe_batch(pr, 1, clock);
+            pr.batches = 2;
+        }
+        for (; pr.batches < 2 + (rounds_taken - 1); ++pr.batches) probe_batch(pr, pr.batches, clock);
+        pr.valid = pc.finite > 0 && pr.b.finite > 0;
+        if (!pr.valid) return;
+        const std::size_t o = out_index(pr.x, pr.y);
+        const auto& img = *frame.layers[std::size_t(Layer::combined)];
+        const glm::vec3 bm = combined(pr.b.sum) / float(pr.b.finite);
+        const glm::dvec3 d = glm::dvec3(img.rgb[o], img.rgb[o + 1], img.rgb[o + 2]) - glm::dvec3(bm);
+        pr.d2 = (d.x * d.x + d.y * d.y + d.z * d.z) / 3.0;
+    };
+    auto estimate_noise = [&](int rounds_taken) {
+        oneapi::tbb::parallel_for(std::size_t(0), probes.size(), [&](std::size_t i) {
+            reporter.check_cancel();
+            detail::enable_flush_to_zero();
+            update_probe(probes[i], rounds_taken);
+        });
+        double sum = 0.0; // in probe order: the same whatever the thread count
+        std::uint64_t n = 0;
+        for (const Probe& pr : probes)
+            if (pr.valid) sum += pr.d2, ++n;
+        frame.error.probe_pixels = n;
+        return n > 0 ? std::sqrt(0.5 * sum / double(n)) : 0.0;
+    };
     static_assert(kTile % kQuad == 0, "a tile of the first pass holds whole quads");
     detail::run_in_arena(options.threads, [&] {
-        for_tiles(grown, [&](int x0, int y0, int x1, int y1) {
+        for_tiles(grown, [&](int, int x0, int y0, int x1, int y1) {
             for (int qy = y0; qy < y1; qy += kQuad)
                 for (int qx = x0; qx < x1; qx += kQuad) {
                     const detail::LookupMemo::Scope memo; // blends reused within this quad
@@ -243,11 +345,54 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                 }
         });
         if (!adaptive) return;
-        for_tiles(region, [&](int x0, int y0, int x1, int y1) {
+        for_tiles(region, [&](int, int x0, int y0, int x1, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) refine_pixel(x, y);
         });
     });
+    const double photon_map_error = detail::photon_map_error(frame, maps.data(), options.record_caches);
+    auto assess = [&] {
+        const auto tn = Clock::now();
+        detail::run_in_arena(options.threads, [&] { frame.error.noise = estimate_noise(frame.rounds); });
+        frame.error.photon_map = photon_map_error;
+        frame.error.rmse = std::hypot(frame.error.noise, frame.error.photon_map);
+        return std::chrono::duration<double>(Clock::now() - tn).count();
+    };
+    double error_seconds = assess();
+    const bool rules = options.target_error > 0.0 || options.time_budget > 0.0;
+    if (rules) {
+        double last_round = std::chrono::duration<double>(Clock::now() - t0).count() * double(round_spp) /
+                            std::max(1.0, double(std::max(spp, 1)));
+        while (true) {
+            const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+            if (options.target_error > 0.0 && frame.error.rmse <= options.target_error) {
+                frame.stopped_by = StopRule::target_error;
+                break;
+            }
+            if (options.target_error > 0.0 && frame.error.photon_map >= options.target_error) {
+                frame.stopped_by = StopRule::error_floor;
+                break;
+            }
+            if (frame.rounds >= std::max(1, options.max_rounds)) {
+                frame.stopped_by = StopRule::round_limit;
+                break;
+            }
+            if (options.time_budget > 0.0 && elapsed + last_round > options.time_budget) {
+                frame.stopped_by = StopRule::time_budget;
+                break;
+            }
+            const auto tr = Clock::now();
+            const int round = frame.rounds++;
+            detail::run_in_arena(options.threads, [&] {
+                for_tiles(region, [&](int, int x0, int y0, int x1, int y1) {
+                    for (int y = y0; y < y1; ++y)
+                        for (int x = x0; x < x1; ++x) round_pixel(round, x, y);
+                }, false);
+            });
+            error_seconds += assess();
+            last_round = std::chrono::duration<double>(Clock::now() - tr).count();
+        }
+    }
     reporter.finish();
 
     // Phase breakdown: wall time split by each component's share of CPU time.
@@ -265,6 +410,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         if (!l.timing.empty() && total.seconds[slot] > 0.0)
             frame.timings.push_back({"render: " + std::string(l.timing), share(slot)});
     }
+    frame.timings.push_back({"render: error estimate", error_seconds});
     frame.timings.push_back({"render total", wall});
     std::uint64_t taken = 0;
     for (std::uint64_t n : samples) taken += n;

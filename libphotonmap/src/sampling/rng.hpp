@@ -19,7 +19,10 @@ enum class RngDomain : std::uint64_t {
     global_photons = 1, caustic_photons = 2, pixels = 3, analysis = 4, tests = 5,
     gather_records = 6,
     // Dithers for the unbiased rounding of stored values (photons/shared_exponent.hpp).
-    global_photon_rounding = 7, caustic_photon_rounding = 8, irradiance_rounding = 9
+    global_photon_rounding = 7, caustic_photon_rounding = 8, irradiance_rounding = 9,
+    // Samples a frame's error estimate takes at probe pixels, and the extra
+    // rounds a stopping rule adds: streams apart from the image's first passes.
+    error_probes = 10, sample_rounds = 11
 };
 
 // PCG32 (O'Neill): small state, good statistics, cheap to seed per path.
