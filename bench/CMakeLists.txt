@@ -21,3 +21,15 @@ target_link_libraries(perf_bench PRIVATE photonmap_internal embree pm_flann)
 # Load time of one glTF/GLB (README, glTF section: one JSON parse per load).
 add_executable(load_bench load_bench.cpp)
 target_link_libraries(load_bench PRIVATE photonmap)
+
+# Measured runs for the cost model and the frames' error estimates
+# (bench/fit_cost_model.py fits and checks them; docs/cost-model.md).
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+add_executable(cost_grid cost_grid.cpp)
+target_link_libraries(cost_grid PRIVATE photonmap nlohmann_json::nlohmann_json)
+if(PHOTONMAP_BUILD_TESTS)
+  add_test(NAME cost_grid_smoke
+    COMMAND cost_grid --smoke --scene ${PROJECT_SOURCE_DIR}/scenes/cornell-glass/cornell-glass.gltf
+      --json ${CMAKE_BINARY_DIR}/cost_grid_smoke.json)
+  set_tests_properties(cost_grid_smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+endif()

@@ -19,6 +19,8 @@ add_library(photonmap SHARED
   src/cache/record_cache.cpp
   src/camera/camera_path.cpp
   src/core/json_scan.cpp
+  src/cost/cost_model.cpp
+  src/cost/work_profile.cpp
   src/core/names.cpp
   src/geometry/embree_scene.cpp
   src/gltf/glb_container.cpp
@@ -60,6 +62,7 @@ add_library(photonmap SHARED
   src/render/integrator.cpp
   src/render/integrator_cache.cpp
   src/render/lookup_memo.cpp
+  src/render/photon_map_error.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
   src/scene/medium_probe.cpp

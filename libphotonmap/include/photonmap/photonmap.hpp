@@ -2,6 +2,7 @@
 // Everything a user of libphotonmap needs.
 #include <photonmap/camera.hpp>
 #include <photonmap/camera_path.hpp>
+#include <photonmap/cost.hpp>
 #include <photonmap/effects.hpp>
 #include <photonmap/environment.hpp>
 #include <photonmap/error.hpp>

@@ -117,7 +117,12 @@ std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::
     for (const auto& r : results) count += r.size();
     std::vector<Photon> photons;
     photons.reserve(count);
-    for (auto& r : results) photons.insert(photons.end(), r.begin(), r.end());
+    // Each block is freed once copied, so the traced photons are held about
+    // once, not twice, at the build's peak.
+    for (auto& r : results) {
+        photons.insert(photons.end(), r.begin(), r.end());
+        std::vector<Photon>().swap(r);
+    }
     return photons;
 }
 
