@@ -196,6 +196,16 @@ const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
                                         "environment of radiance 1, with a warning)",
               [](RenderCommand& rc, auto& f, auto&) { apply_scene_flag(rc.load, f, ""); }},
          }},
+        {"Cost and accuracy (docs/cost-model.md)",
+         {
+             {"--estimate", "", "print the predicted build and frame cost and RMSE, then exit without "
+                                "rendering",
+              [](RenderCommand& rc, auto&, auto&) { rc.estimate_only = true; }},
+             {"--target-error", "E", "add rounds of samples until the frame's estimated RMSE is at most E",
+              [](RenderCommand& rc, auto& f, auto& v) { rc.target_error = parse_float(f, v, 0.0f, 1e6f, "(0, 1e6]"); }},
+             {"--time-budget", "S", "stop adding rounds when the next would end past S seconds of rendering",
+              [](RenderCommand& rc, auto& f, auto& v) { rc.time_budget = parse_float(f, v, 0.0f, 1e6f, "(0, 1e6]"); }},
+         }},
         {"Comparison",
          {
              {"--reference", "REF.exr", "print RMSE and relative MSE of combined against this EXR",

@@ -35,6 +35,9 @@ struct RenderCommand {
     RenderSettings render;
     ThreadSettings threads;
     bool quiet = false;
+    bool estimate_only = false; // --estimate: print the cost model's prediction and exit
+    double target_error = 0.0;  // --target-error (RenderOptions)
+    double time_budget = 0.0;   // --time-budget (RenderOptions)
 };
 
 struct InfoCommand {

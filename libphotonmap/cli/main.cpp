@@ -82,6 +82,26 @@ void print_summary(const pm::PhotonMapStats& ms, const pm::Frame& frame, const p
     std::fprintf(stderr, "  %-26s %8.3f\n", "total", total);
 }
 
+void print_estimate(const pm::CostEstimate& e, const pm::WorkProfile& w, FILE* out) {
+    const pm::CostBounds b = pm::cost_bounds();
+    std::fprintf(out, "estimate: build %.2f s (x%.2g), peak %.1f MB (x%.2g), maps %.1f MB; "
+                      "frame %.2f s cached, %.2f s cold (x%.2g), %.1f samples/pixel, RMSE %.4f (x%.2g)\n",
+                 e.build.seconds, b.build_seconds, double(e.build.peak_bytes) / 1e6, b.build_bytes,
+                 double(e.build.map_bytes) / 1e6, e.frame.seconds, e.frame.cold_seconds, b.frame_seconds,
+                 e.frame.samples_per_pixel, e.frame.rmse, b.rmse);
+    std::fprintf(out, "  from: %zu triangles, %zu lights, stored per emitted photon global %.3f caustic %.4f "
+                      "(pilot %.3f s)\n",
+                 w.triangles, w.lights, w.global_stored_per_emitted, w.caustic_stored_per_emitted, w.pilot_seconds);
+}
+
+void print_error(const pm::Frame& frame, FILE* out) {
+    std::fprintf(out, "error estimate: rmse %.5f (noise %.5f, photon maps %.5f; %llu probe pixels), %d round%s, "
+                      "stopped by %s\n",
+                 frame.error.rmse, frame.error.noise, frame.error.photon_map,
+                 (unsigned long long)frame.error.probe_pixels, frame.rounds, frame.rounds == 1 ? "" : "s",
+                 pm::to_string(frame.stopped_by));
+}
+
 void print_comparison(const pm::cli::RenderCommand& cmd, const pm::Frame& frame) {
     const pm::Image ref = pm::read_exr(cmd.reference);
     const pm::Image& img = frame.layer(pm::Layer::combined);
@@ -119,6 +139,14 @@ int run_render(const pm::cli::RenderCommand& cmd) {
         pm::cli::print_scene(*scene);
         pm::cli::print_effects(scene->effects());
     }
+    const pm::WorkProfile work = pm::profile_work(*scene, cmd.photons);
+    const pm::CostEstimate predicted{pm::estimate_build(work, cmd.photons, cmd.threads),
+                                     pm::estimate_frame(work, cmd.photons, cmd.render, cmd.threads)};
+    if (cmd.estimate_only) {
+        print_estimate(predicted, work, stdout);
+        return 0;
+    }
+    if (!cmd.quiet) print_estimate(predicted, work, stderr);
     pm::cli::ProgressBar bar(!cmd.quiet);
     auto progress = [&bar](std::string_view phase, double f) { bar.update(phase, f); };
 
@@ -128,6 +156,8 @@ int run_render(const pm::cli::RenderCommand& cmd) {
     if (!cmd.path.empty()) return render_path(cmd, *scene, *maps, progress);
     pm::RenderOptions ro{progress, &cancel, cmd.threads};
     ro.aux_layers = cmd.aux;
+    ro.target_error = cmd.target_error;
+    ro.time_budget = cmd.time_budget;
     if (!png.empty()) {
         const auto planned = pm::planned_layers(*scene, *maps, ro);
         if (std::find(planned.begin(), planned.end(), png_layer) == planned.end())
@@ -155,6 +185,7 @@ int run_render(const pm::cli::RenderCommand& cmd) {
         for (const std::string& w : ms.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         print_summary(ms, frame, phases, seconds_since(t_start));
+        print_error(frame, stderr);
         std::printf("wrote %s%s%s\n", exr.c_str(), png.empty() ? "" : " and ", png.c_str());
     }
     if (!cmd.reference.empty()) print_comparison(cmd, frame);
