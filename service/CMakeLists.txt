@@ -21,6 +21,7 @@ add_library(photonmapd_core STATIC
   src/path_store.cpp
   src/query_params.cpp
   src/render_queue.cpp
+  src/request_cost.cpp
   src/router.cpp
   src/scene_builder.cpp
   src/scene_lighting.cpp

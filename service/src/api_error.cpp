@@ -29,8 +29,12 @@ HttpResponse json_response(int status, std::string json_text) {
     return r;
 }
 
-HttpResponse error_response(int status, const std::string& code, const std::string& message) {
-    const nlohmann::json body = {{"error", {{"code", code}, {"message", message}}}};
+HttpResponse error_response(int status, const std::string& code, const std::string& message,
+                            const nlohmann::json& details) {
+    nlohmann::json body = {{"error", {{"code", code}, {"message", message}}}};
+    if (details.is_object())
+        for (const auto& [key, value] : details.items())
+            if (key != "code" && key != "message") body["error"][key] = value;
     // Replace invalid UTF-8 (an echoed bad parameter) instead of throwing.
     return json_response(status, body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }

@@ -15,6 +15,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace pmd {
 
@@ -32,6 +34,11 @@ struct FrameResult {
     double queue_s = 0.0;         // waiting for a render worker
     double gather_s = 0.0;        // pm::render
     double encode_s = 0.0;        // PNG / EXR encoding
+    pm::ErrorEstimate error;      // the frame's estimate of its RMSE (pixel-weighted over its bands)
+    std::string stopped_by;       // pm::StopRule of the frame (the strictest of its bands)
+    int rounds = 1;
+    double mean_spp = 0.0;
+    int slices = 1;               // bands it was rendered in
 };
 
 struct FrameJob {
@@ -47,14 +54,42 @@ struct FrameJob {
     std::optional<pm::PixelRegion> region; // a tile of the frame
     pm::ThreadSettings threads;
 
+    double target_error = 0.0;             // stopping rules (pm::RenderOptions)
+    double time_budget = 0.0;
+    // The whole frame's predicted seconds; it is rendered in bands of rows
+    // predicted at about slice_seconds each, one render-queue slice per band.
+    double predicted_seconds = 0.0;
+    double slice_seconds = 0.5;
+
     std::shared_ptr<pm::CancelToken> cancel = std::make_shared<pm::CancelToken>();
     std::chrono::steady_clock::time_point enqueued = std::chrono::steady_clock::now();
     std::promise<FrameResult> promise;
 
-    // Renders and encodes; the outcome (or the exception) goes to `promise`.
+    // Renders and encodes at once; the outcome (or the exception) goes to `promise`.
     void run();
+    // Renders the next band (the first call plans them); after the last
+    // one, encodes and fulfils `promise`. Returns the predicted seconds of
+    // the next band (negative when done) and of all that remains.
+    std::pair<double, double> slice();
+    double first_slice_seconds();
+
+private:
+    void plan_bands();
+    std::vector<pm::PixelRegion> m_bands;
+    std::size_t m_next = 0;
+    pm::Frame m_frame;                     // the bands assembled (region-sized)
+    double m_render_s = 0.0, m_queue_s = 0.0;
+    int m_rounds = 1;
+    pm::StopRule m_stop = pm::StopRule::samples;
+    double m_noise2 = 0.0, m_map2 = 0.0, m_spp = 0.0;
+    std::uint64_t m_probes = 0;
+    bool m_planned = false;
 };
 
+// The render options of a job (region, threads, stopping rules, layers).
+pm::RenderOptions render_options(const FrameJob& job);
+// Encodes a rendered frame as the job asks (PNG layer or EXR). Throws LayerAbsent.
+void encode_frame(const FrameJob& job, const pm::Frame& frame, FrameResult& out);
 // Renders and encodes one frame (used by FrameJob::run). Throws LayerAbsent,
 // pm::Cancelled, pm::SettingsError.
 FrameResult render_frame(const FrameJob& job);

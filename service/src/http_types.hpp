@@ -1,6 +1,8 @@
 #pragma once
 // The service's own view of an HTTP exchange, so that handlers, the router and
 // their tests never see cpp-httplib types (only http_server.cpp does).
+#include <nlohmann/json.hpp>
+
 #include <map>
 #include <string>
 #include <string_view>
@@ -44,6 +46,7 @@ struct HttpResponse {
 // A JSON response; `json_text` is already serialised.
 HttpResponse json_response(int status, std::string json_text);
 // {"error": {"code", "message"}} with the given status.
-HttpResponse error_response(int status, const std::string& code, const std::string& message);
+HttpResponse error_response(int status, const std::string& code, const std::string& message,
+                            const nlohmann::json& details = nlohmann::json::object());
 
 } // namespace pmd

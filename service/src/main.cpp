@@ -8,6 +8,7 @@
 #include "metrics.hpp"
 #include "path_store.hpp"
 #include "render_queue.hpp"
+#include "request_cost.hpp"
 #include "router.hpp"
 #include "scene_builder.hpp"
 #include "scene_store.hpp"
@@ -92,7 +93,22 @@ int run(pmd::ServiceConfig config) {
     SceneStore scenes(config.data_dir);
     for (const std::string& w : scenes.startup_warnings()) std::fprintf(stderr, "photonmapd: warning: %s\n", w.c_str());
     PathStore paths(scenes);
-    MapCache cache({config.cache_bytes, config.build_threads}, make_scene_builder(scenes, metrics, {}), metrics);
+    MapCache::Options cache_options;
+    cache_options.budget_bytes = config.cache_bytes;
+    cache_options.build_threads = config.build_threads;
+    // Each build's predicted cost, from the work profile stored at upload.
+    cache_options.predict = [&scenes](const std::string& id) {
+        MapCache::Ticket t;
+        if (const std::optional<StoredScene> s = scenes.get(id))
+            if (const std::optional<pm::WorkProfile> work = stored_work(*s)) {
+                const pm::BuildCost c = pm::estimate_build(*work, s->photon_settings);
+                t.seconds = c.seconds;
+                t.peak_bytes = c.peak_bytes;
+            }
+        return t;
+    };
+    cache_options.free_memory = [] { return available_memory_bytes(); };
+    MapCache cache(cache_options, make_scene_builder(scenes, metrics, {}), metrics);
     RenderQueue renders(config.render_threads, config.queue_length);
 
     metrics.add_gauge("photonmap_cache_bytes", "Bytes of scenes and photon maps held in memory",
@@ -103,7 +119,7 @@ int run(pmd::ServiceConfig config) {
     metrics.add_gauge("photonmap_render_queue_waiting", "Frames waiting for a render worker", [&] { return double(renders.waiting()); });
     metrics.add_gauge("photonmap_renders_running", "Frames being rendered now", [&] { return double(renders.running()); });
     // The allocator's view (glibc mallinfo2), beside RSS: bytes in use by the
-    // program, and bytes freed but still held by malloc (issue 12, L7).
+    // program, and bytes freed but still held by malloc.
     metrics.add_gauge("photonmap_malloc_in_use_bytes", "Heap bytes allocated and not freed (mallinfo2 uordblks + hblkhd)",
                       [] { const struct mallinfo2 m = mallinfo2(); return double(m.uordblks + m.hblkhd); });
     metrics.add_gauge("photonmap_malloc_free_held_bytes", "Heap bytes freed but kept by malloc (mallinfo2 fordblks)",
@@ -114,7 +130,11 @@ int run(pmd::ServiceConfig config) {
     std::atomic<bool> draining{false};
     SceneLoader loader(1, 16);
     Tenants tenants(scenes, cache, config.quotas);
-    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, loader, tenants, &draining};
+    CostCalibration costs;
+    ServiceContext ctx{config, scenes, paths, cache, renders, metrics, loader, tenants, costs, &draining};
+    metrics.add_gauge("photonmap_queued_work_seconds",
+                      "Predicted seconds of the builds and frames queued and running (the cost model's)",
+                      [&] { return cache.queued_work_seconds() + renders.queued_work_seconds(); });
     metrics.add_gauge("photonmap_scene_loads_total", "Uploads loaded (validation, geometry, BVH, analysis); identical POSTs racing share one",
                       [&] { return double(loader.loads()); });
     register_routes(router, ctx);

@@ -19,6 +19,8 @@ const char* to_string(BuildStatus s) {
 struct MapCache::Entry final : BuildContext {
     std::string id;
     std::shared_ptr<const pm::Scene> preloaded;
+    Ticket ticket;               // predicted cost and tenant
+    double tag = 0.0;            // fair-queuing virtual start
     pm::CancelToken cancel;
     std::promise<AssetsPtr> promise;
     std::shared_future<AssetsPtr> future = promise.get_future().share();
@@ -56,6 +58,9 @@ void release_free_memory() { malloc_trim(0); }
 void describe(std::exception_ptr ep, BuildError& code, std::string& message) {
     try {
         std::rethrow_exception(ep);
+    } catch (const BuildOverBudget& e) {
+        code = BuildError::over_budget;
+        message = e.what();
     } catch (const pm::Cancelled&) {
         code = BuildError::cancelled;
         message = "the build was cancelled";
@@ -85,6 +90,7 @@ const char* to_string(BuildError e) {
     case BuildError::invalid_scene: return "invalid_scene";
     case BuildError::cancelled: return "cancelled";
     case BuildError::out_of_memory: return "out_of_memory";
+    case BuildError::over_budget: return "over_budget";
     case BuildError::internal: return "internal";
     }
     return "internal";
@@ -98,10 +104,16 @@ MapCache::MapCache(Options options, BuildFunction build, Metrics& metrics)
 
 MapCache::~MapCache() { shutdown(); }
 
-MapCache::EntryPtr MapCache::create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded) {
+MapCache::EntryPtr MapCache::create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded,
+                                           const std::string& tenant) {
     auto e = std::make_shared<Entry>();
     e->id = id;
     e->preloaded = std::move(preloaded);
+    if (m_options.predict) e->ticket = m_options.predict(id);
+    e->ticket.tenant = tenant;
+    double& finish = m_tenant_finish[tenant];
+    e->tag = std::max(m_virtual, finish);
+    finish = e->tag + std::max(1e-3, e->ticket.seconds);
     e->lru = m_lru.insert(m_lru.end(), id);
     m_entries[id] = e;
     m_pending.push_back(e);
@@ -136,7 +148,7 @@ std::size_t MapCache::evict_locked(const Entry* keep) {
     return evicted;
 }
 
-void MapCache::ensure(const std::string& id, std::shared_ptr<const pm::Scene> preloaded) {
+void MapCache::ensure(const std::string& id, std::shared_ptr<const pm::Scene> preloaded, const std::string& tenant) {
     std::lock_guard lock(m_mutex);
     if (m_stopping) return;
     const auto it = m_entries.find(id);
@@ -147,10 +159,10 @@ void MapCache::ensure(const std::string& id, std::shared_ptr<const pm::Scene> pr
         }
         remove_locked(id); // retry a failed build
     }
-    create_locked(id, std::move(preloaded));
+    create_locked(id, std::move(preloaded), tenant);
 }
 
-MapCache::Acquired MapCache::acquire(const std::string& id, std::chrono::milliseconds wait) {
+MapCache::Acquired MapCache::acquire(const std::string& id, std::chrono::milliseconds wait, const std::string& tenant) {
     EntryPtr e;
     {
         std::lock_guard lock(m_mutex);
@@ -162,7 +174,7 @@ MapCache::Acquired MapCache::acquire(const std::string& id, std::chrono::millise
             return {it->second->assets, true, 0.0};
         }
         m_metrics.cache_misses.inc();
-        if (it == m_entries.end()) e = create_locked(id, nullptr);
+        if (it == m_entries.end()) e = create_locked(id, nullptr, tenant);
         else {
             e = it->second;
             touch_locked(*e);
@@ -241,6 +253,37 @@ std::size_t MapCache::entries() const {
     return m_entries.size();
 }
 
+MapCache::EntryPtr MapCache::next_pending_locked() {
+    // The smallest virtual start first; among builds that do not fit, wait
+    // while others run (they free memory), and start the first anyway when
+    // none runs: its own guard then refuses it with the figures.
+    auto best = m_pending.end();
+    const std::size_t free = m_options.free_memory ? m_options.free_memory() : 0;
+    const std::size_t room = free > m_running_peak ? free - m_running_peak : 0;
+    for (auto it = m_pending.begin(); it != m_pending.end(); ++it) {
+        const bool fits = free == 0 || (*it)->ticket.peak_bytes <= room || (*it)->cancel.is_cancelled();
+        if (!fits && m_building > 0) continue;
+        if (best == m_pending.end() || (*it)->tag < (*best)->tag) best = it;
+    }
+    if (best == m_pending.end()) return nullptr;
+    EntryPtr e = std::move(*best);
+    m_pending.erase(best);
+    m_virtual = std::max(m_virtual, e->tag);
+    return e;
+}
+
+double MapCache::queued_work_seconds() const {
+    std::lock_guard lock(m_mutex);
+    double s = 0.0;
+    for (const auto& e : m_pending) s += e->ticket.seconds;
+    for (const auto& [id, e] : m_entries)
+        if (e->status == BuildStatus::building) {
+            std::lock_guard progress_lock(e->progress_mutex);
+            s += e->ticket.seconds * (1.0 - e->progress);
+        }
+    return s;
+}
+
 std::size_t MapCache::builds_in_progress() const {
     std::lock_guard lock(m_mutex);
     return m_building;
@@ -251,10 +294,15 @@ void MapCache::build_loop() {
         EntryPtr e;
         {
             std::unique_lock lock(m_mutex);
-            m_cv.wait(lock, [&] { return m_stopping || !m_pending.empty(); });
-            if (m_pending.empty()) return; // stopping and drained
-            e = std::move(m_pending.front());
-            m_pending.pop_front();
+            for (;;) {
+                m_cv.wait(lock, [&] { return m_stopping || !m_pending.empty(); });
+                if (m_pending.empty()) return; // stopping and drained
+                e = next_pending_locked();
+                if (e) break;
+                // Nothing fits in memory beside the builds running: look again
+                // when one ends (notified) or memory frees.
+                m_cv.wait_for(lock, std::chrono::milliseconds(200));
+            }
             if (e->cancel.is_cancelled()) {
                 e->status = BuildStatus::failed;
                 e->error_code = BuildError::cancelled;
@@ -265,6 +313,7 @@ void MapCache::build_loop() {
             }
             e->status = BuildStatus::building;
             ++m_building;
+            m_running_peak += e->ticket.peak_bytes;
         }
         run_build(e);
     }
@@ -283,6 +332,8 @@ void MapCache::run_build(const EntryPtr& e) {
 
     std::unique_lock lock(m_mutex);
     --m_building;
+    m_running_peak -= std::min(m_running_peak, e->ticket.peak_bytes);
+    m_cv.notify_all(); // a build waiting for memory may fit now
     std::size_t evicted = 0;
     const auto it = m_entries.find(e->id);
     const bool current = it != m_entries.end() && it->second == e; // not erased meanwhile

@@ -18,6 +18,7 @@
 #include <photonmap/photon_maps.hpp>
 #include <photonmap/scene.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -42,12 +43,17 @@ struct BuildRecord {
     pm::PhaseTimings timings;    // scene load + photon phases + total
     std::size_t scene_bytes = 0;
     std::size_t map_bytes = 0;
+    double seconds = 0.0;        // the build, wall (load included)
+    std::size_t peak_bytes = 0;  // resident bytes the build added at its peak (sampled at progress)
 };
 
 struct SceneAssets {
     std::shared_ptr<const pm::Scene> scene;
     std::shared_ptr<const pm::PhotonMaps> maps;
     BuildRecord record;
+    // Frames started on these maps: the first fills the record caches it
+    // reads (a cold frame, predicted and calibrated as such).
+    mutable std::atomic<std::uint64_t> frames_started{0};
     std::size_t bytes() const { return record.scene_bytes + record.map_bytes; }
 };
 using AssetsPtr = std::shared_ptr<const SceneAssets>;
@@ -79,8 +85,16 @@ public:
 };
 
 // Why a build failed: what a caller branches on (the message is for people).
-enum class BuildError { none, invalid_scene, cancelled, out_of_memory, internal };
+enum class BuildError { none, invalid_scene, cancelled, out_of_memory, over_budget, internal };
 const char* to_string(BuildError e); // the API's error code: "invalid_scene", "cancelled", ...
+
+// A build the cost model refused to start (its predicted peak above the
+// memory free) or stopped (it overran its prediction by more than the
+// model's bound): BuildError::over_budget, with the figures in the message.
+class BuildOverBudget : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
 
 // The build failed or was cancelled.
 class BuildFailed : public std::runtime_error {
@@ -100,9 +114,22 @@ struct CacheEntryInfo {
 
 class MapCache {
 public:
+    // A build's predicted cost (the cost model) and who asked for it: the
+    // pending builds are taken by start-time fair queuing over tenants on
+    // predicted seconds, and a build starts only when its predicted peak fits
+    // in the memory free beside the builds running.
+    struct Ticket {
+        std::string tenant;
+        double seconds = 1.0;
+        std::size_t peak_bytes = 0;
+    };
+    using Predict = std::function<Ticket(const std::string& id)>;
+
     struct Options {
         std::size_t budget_bytes = std::size_t(2) << 30;
         int build_threads = 1;
+        Predict predict;                            // unset: every build costs 1 s and no memory
+        std::function<std::size_t()> free_memory;   // unset: MemAvailable
     };
 
     MapCache(Options options, BuildFunction build, Metrics& metrics);
@@ -112,7 +139,9 @@ public:
 
     // Queues a build unless the id is queued, building or ready (a failed
     // build is retried). Never waits. `preloaded` spares the build a reload.
-    void ensure(const std::string& id, std::shared_ptr<const pm::Scene> preloaded = {});
+    // `tenant` is the one charged with the build when it is created here.
+    void ensure(const std::string& id, std::shared_ptr<const pm::Scene> preloaded = {},
+                const std::string& tenant = {});
 
     struct Acquired {
         AssetsPtr assets;
@@ -122,7 +151,7 @@ public:
     // For a frame: the built assets, starting a build when none exists and
     // waiting up to `wait` for one in progress. Counts a cache hit or miss.
     // Throws NotReady after the wait, BuildFailed when the build failed.
-    Acquired acquire(const std::string& id, std::chrono::milliseconds wait);
+    Acquired acquire(const std::string& id, std::chrono::milliseconds wait, const std::string& tenant = {});
 
     // Status of the id's entry; nullopt when nothing is held or building.
     std::optional<CacheEntryInfo> info(const std::string& id) const;
@@ -138,12 +167,16 @@ public:
     std::size_t budget() const { return m_options.budget_bytes; }
     std::size_t entries() const;
     std::size_t builds_in_progress() const;
+    // Predicted seconds of the builds queued and running.
+    double queued_work_seconds() const;
 
 private:
     struct Entry;
     using EntryPtr = std::shared_ptr<Entry>;
 
-    EntryPtr create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded);
+    EntryPtr create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded,
+                           const std::string& tenant);
+    EntryPtr next_pending_locked(); // nullptr: none fits in memory yet
     void touch_locked(Entry& e);
     void remove_locked(const std::string& id);
     std::size_t evict_locked(const Entry* keep); // entries evicted
@@ -159,6 +192,9 @@ private:
     std::map<std::string, EntryPtr> m_entries;
     std::list<std::string> m_lru;            // front = least recently used
     std::deque<EntryPtr> m_pending;          // builds waiting for a build thread
+    std::map<std::string, double> m_tenant_finish; // fair queuing: virtual end of each tenant's last build
+    double m_virtual = 0.0;
+    std::size_t m_running_peak = 0;          // predicted peaks of the builds running
     std::map<std::string, BuildRecord> m_records;
     std::size_t m_bytes = 0;                 // ready entries only
     std::size_t m_building = 0;

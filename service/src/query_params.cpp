@@ -231,6 +231,14 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
             q.aux_layers = value == "on";
         } else if (key == "region") {
             q.region = parse_region(key, value);
+        } else if (key == "target_error") {
+            const double e = parse_double(key, value);
+            if (!(e > 0.0 && e <= 1e6)) throw QueryError(key, "target_error: must be an RMSE in (0, 1e6]");
+            q.target_error = e;
+        } else if (key == "time_budget") {
+            const double t = parse_double(key, value);
+            if (!(t > 0.0 && t <= 1e6)) throw QueryError(key, "time_budget: must be in (0, 1e6] seconds");
+            q.time_budget = t;
         } else if (key == "wait") {
             const double w = parse_double(key, value);
             if (w < 0.0) throw QueryError(key, "wait: must be >= 0 seconds");
@@ -246,7 +254,8 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
                 std::string names;
                 for (const std::string& n : pm::render_setting_names()) names += (names.empty() ? "" : ", ") + n;
                 throw QueryError(key, "unknown parameter '" + key + "' (camera, eye, target, up, yfov, layer, "
-                                      "format, exposure, tonemap, aux, wait, region, quality, " + names + ")");
+                                      "format, exposure, tonemap, aux, wait, region, quality, target_error, time_budget, " +
+                                      names + ")");
             }
         }
     }

@@ -64,6 +64,8 @@ struct FrameQuery {
     bool aux_layers = false;    // EXR only: aux=on adds albedo, normal, Z
     double wait_seconds = 10.0; // how long to wait for a build in progress
     std::optional<pm::PixelRegion> region; // region=x0,y0,x1,y1: only these pixels (a tile)
+    double target_error = 0.0;  // target_error=E: add rounds until the frame's estimated RMSE <= E
+    double time_budget = 0.0;   // time_budget=S: no round that would end past S seconds
 };
 
 // "x0,y0,x1,y1": integers with x0 < x1, y0 < y1, all >= 0 (the frame's size

@@ -55,7 +55,7 @@ HttpResponse Router::run(const Route& route, const HttpRequest& request) const {
     try {
         return route.handler(request);
     } catch (const ApiError& e) {
-        HttpResponse r = error_response(e.status(), e.code(), e.what());
+        HttpResponse r = error_response(e.status(), e.code(), e.what(), e.details());
         for (const auto& h : e.headers()) r.headers.push_back(h);
         return r;
     } catch (const StoreUnavailable& e) {

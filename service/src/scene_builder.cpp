@@ -1,6 +1,12 @@
 #include "scene_builder.hpp"
 
+#include "request_cost.hpp"
+
 #include <photonmap/error.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <unistd.h>
 
 #include <chrono>
 
@@ -42,6 +48,73 @@ struct PhaseWeights {
     }
 };
 
+std::size_t resident_bytes() {
+    std::ifstream statm("/proc/self/statm");
+    std::size_t pages = 0, resident = 0;
+    statm >> pages >> resident;
+    return resident * std::size_t(sysconf(_SC_PAGESIZE));
+}
+
+std::string mb(double bytes) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.0f MB", bytes / 1e6);
+    return buf;
+}
+
+// Holds a build to its prediction: it does not start when its predicted
+// peak is above the memory free, and it is stopped (BuildOverBudget) once
+// its time or its resident growth passes the prediction times the model's
+// stated bound, plus a little slack for small builds.
+class BuildGuard {
+public:
+    BuildGuard(const pm::BuildCost& predicted, BuildContext& ctx) : m_predicted(predicted), m_ctx(ctx) {
+        const pm::CostBounds b = pm::cost_bounds();
+        m_max_seconds = predicted.seconds * b.build_seconds + 5.0;
+        m_max_bytes = double(predicted.peak_bytes) * b.build_bytes + double(std::size_t(256) << 20);
+        const std::size_t free = available_memory_bytes();
+        if (free > 0 && double(predicted.peak_bytes) > double(free))
+            throw BuildOverBudget("the build is predicted to peak at " + mb(double(predicted.peak_bytes)) +
+                                  ", more than the " + mb(double(free)) + " of memory free now; not started");
+        m_base = resident_bytes();
+    }
+    const pm::CancelToken* token() const { return &m_token; }
+    // At every progress report: forwards the cache's cancel, checks the budget.
+    void check() {
+        if (m_ctx.cancel_token().is_cancelled()) m_token.cancel();
+        if (!m_reason.empty()) return;
+        const double s = std::chrono::duration<double>(Clock::now() - m_start).count();
+        const std::size_t rss = resident_bytes();
+        if (rss > m_base) m_peak = std::max(m_peak, rss - m_base);
+        char msg[256];
+        if (s > m_max_seconds) {
+            std::snprintf(msg, sizeof msg,
+                          "the build overran its prediction: %.1f s against a predicted %.1f s (stopped past %.1f s, "
+                          "the model's bound)", s, m_predicted.seconds, m_max_seconds);
+            m_reason = msg;
+        } else if (double(m_peak) > m_max_bytes) {
+            m_reason = "the build overran its prediction: " + mb(double(m_peak)) + " resident against a predicted " +
+                       mb(double(m_predicted.peak_bytes)) + " peak (stopped past " + mb(m_max_bytes) +
+                       ", the model's bound)";
+        }
+        if (!m_reason.empty()) m_token.cancel();
+    }
+    // Rethrows a cancellation the guard caused as BuildOverBudget.
+    [[noreturn]] void rethrow() const {
+        if (!m_reason.empty()) throw BuildOverBudget(m_reason);
+        throw;
+    }
+    std::size_t peak() const { return m_peak; }
+
+private:
+    pm::BuildCost m_predicted;
+    BuildContext& m_ctx;
+    pm::CancelToken m_token;
+    double m_max_seconds = 0.0, m_max_bytes = 0.0;
+    std::size_t m_base = 0, m_peak = 0;
+    Clock::time_point m_start = Clock::now();
+    std::string m_reason;
+};
+
 } // namespace
 
 pm::LoadOptions upload_options(const std::string& source_name, const SceneLighting& lighting,
@@ -78,17 +151,29 @@ BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::Thread
             rec.timings.push_back({"scene load + BVH", seconds_since(t0)});
         }
         const PhaseWeights weights(*scene, stored->photon_settings, loading);
+        const std::optional<pm::WorkProfile> work = stored_work(*stored);
+        const pm::WorkProfile profile = work ? *work : pm::profile_work(*scene, stored->photon_settings);
+        BuildGuard guard(pm::estimate_build(profile, stored->photon_settings, threads), ctx);
         pm::BuildOptions options;
-        options.cancel = &ctx.cancel_token();
+        options.cancel = guard.token();
         options.threads = threads;
-        options.progress = [&ctx, &weights](std::string_view phase, double f) {
+        options.progress = [&ctx, &weights, &guard](std::string_view phase, double f) {
+            guard.check();
             ctx.report(phase, weights.overall(phase, f));
         };
-        auto maps = pm::PhotonMaps::build(*scene, stored->photon_settings, options);
+        std::shared_ptr<const pm::PhotonMaps> maps;
+        try {
+            maps = pm::PhotonMaps::build(*scene, stored->photon_settings, options);
+        } catch (const pm::Cancelled&) {
+            guard.rethrow();
+        }
+        guard.check();
+        rec.peak_bytes = guard.peak();
 
         rec.stats = maps->stats();
         rec.timings.insert(rec.timings.end(), rec.stats.timings.begin(), rec.stats.timings.end());
-        rec.timings.push_back({"build total", seconds_since(t_start)});
+        rec.seconds = seconds_since(t_start);
+        rec.timings.push_back({"build total", rec.seconds});
         rec.scene_bytes = scene->bytes();
         rec.map_bytes = maps->bytes();
         metrics.photons_traced.inc(rec.stats.global_emitted + rec.stats.caustic_emitted);

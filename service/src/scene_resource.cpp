@@ -1,4 +1,5 @@
 #include "scene_resource.hpp"
+#include "request_cost.hpp"
 
 #include <photonmap/layers.hpp>
 #include <photonmap/settings_io.hpp>
@@ -112,6 +113,18 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
     }
     r["bytes"] = bytes;
     r["warnings"] = warnings;
+    // The build's predicted cost (the model on the profile stored at
+    // upload) and, once a build finished, what it actually cost.
+    nlohmann::json cost = nlohmann::json::object();
+    if (const std::optional<pm::WorkProfile> work = stored_work(stored))
+        cost["predicted"] = build_cost_json(pm::estimate_build(*work, stored.photon_settings));
+    if (record)
+        cost["actual"] = {{"build_seconds", record->seconds},
+                          {"build_bytes", record->peak_bytes},
+                          {"map_bytes", record->map_bytes},
+                          {"global_stored", record->stats.global_stored},
+                          {"caustic_stored", record->stats.caustic_stored}};
+    r["cost"] = cost;
     return r;
 }
 

@@ -57,7 +57,8 @@ std::string usage_text() {
   --no-web                 serve no static files
   --cache-bytes N          byte budget for built scenes in memory, e.g. 2G (default 2G)
   --render-threads N       frames rendered at once (default 2)
-  --build-threads N        photon map builds at once (default 1)
+  --build-threads N        photon map builds at once, each when its predicted peak fits in free memory
+                           (default 2)
   --http-threads N         connections served at once (default 128); when all are busy the one
                            waiting longest for its request head is closed to make room
   --queue-length N         frames waiting for a render worker before 429 (default 16)
@@ -71,6 +72,10 @@ std::string usage_text() {
   --max-json-depth N       deepest JSON nesting of an upload or path (default 128; deeper: 422/400)
   --max-json-values N      most JSON values of an upload or path (default 1000000; more: 422/400)
   --max-waiting-frames N   frames waiting for a build at once; more answer 503 at once (default 32)
+  --max-build-bytes N      largest predicted peak of a photon map build (default: --cache-bytes; more: 413)
+  --max-build-seconds S    longest predicted build (default 5 x --request-timeout; more: 413); a build
+                           that overruns its prediction past the model's bound is stopped
+  --max-frame-seconds S    longest predicted frame (default: --request-timeout; more: 413)
   --request-timeout S      socket read/write timeout and longest wait for a render (default 120)
   --keep-alive-timeout S   idle keep-alive connections are closed after S seconds (default 5)
   --no-build-on-upload     store uploads without building; the first GET of the scene or a frame builds
@@ -83,6 +88,8 @@ std::string usage_text() {
   --quota-scenes N         scenes a tenant may store (default 1000; more: 429)
   --quota-bytes N          upload bytes a tenant may store, e.g. 4G (default 4G; more: 429)
   --quota-builds N         builds a tenant may have queued or running (default 8; more: 429)
+  --quota-work-seconds S   predicted seconds of builds and frames a tenant may ask per minute
+                           (default 0 = unlimited; more: 429 with Retry-After)
   --quota-frames-per-second R  frames a tenant may ask per second (default 0 = unlimited; more: 429)
   --quiet                  no request log on stderr
   --help, --version
@@ -111,6 +118,10 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--max-json-depth", [&](auto& f, auto& v) { c.limits.json.max_depth = std::size_t(parse_int(f, v, 1, 100000)); }},
         {"--max-json-values", [&](auto& f, auto& v) { c.limits.json.max_values = std::size_t(parse_int(f, v, 1, 1ll << 32)); }},
         {"--max-waiting-frames", [&](auto& f, auto& v) { c.limits.max_waiting_frames = int(parse_int(f, v, 0, 100000)); }},
+        {"--max-build-bytes", [&](auto& f, auto& v) { c.limits.max_build_bytes = parse_bytes(f, v); }},
+        {"--max-build-seconds", [&](auto& f, auto& v) { c.limits.max_build_seconds = parse_seconds(f, v); }},
+        {"--max-frame-seconds", [&](auto& f, auto& v) { c.limits.max_frame_seconds = parse_seconds(f, v); }},
+        {"--quota-work-seconds", [&](auto& f, auto& v) { c.quotas.work_seconds_per_minute = parse_seconds(f, v); }},
         {"--request-timeout", [&](auto& f, auto& v) { c.request_timeout = parse_seconds(f, v); }},
         {"--drain-seconds", [&](auto& f, auto& v) { c.drain_seconds = parse_seconds(f, v); }},
         {"--keep-alive-timeout", [&](auto& f, auto& v) { c.keep_alive_timeout = int(parse_int(f, v, 1, 3600)); }},

@@ -19,7 +19,7 @@ struct ServiceConfig {
     std::filesystem::path web_dir;                 // static files at /; empty: none
     std::size_t cache_bytes = std::size_t(2) << 30; // LRU budget for built scenes
     int render_threads = 2;                        // frames rendered at once (each uses the TBB pool)
-    int build_threads = 1;                         // photon map builds at once
+    int build_threads = 2;                         // photon map builds at once (each starts when its predicted peak fits in free memory)
     int http_threads = 128;                        // connections served at once (ConnectionPool)
     std::size_t queue_length = 16;                 // frames waiting for a render worker before 429
     double request_timeout = 120.0;                // seconds: socket reads/writes and a frame's render wait

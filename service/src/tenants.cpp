@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace pmd {
@@ -116,6 +117,33 @@ void Tenants::take_frame(const std::string& tenant) {
                        {{"Retry-After", std::to_string(std::max(1, retry))}});
     }
     b.tokens -= 1.0;
+}
+
+void Tenants::take_work(const std::string& tenant, double predicted_seconds) {
+    const double per_minute = m_quotas.work_seconds_per_minute;
+    if (!(per_minute > 0.0)) return;
+    const double rate = per_minute / 60.0;
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard lock(m_bucket_mutex);
+    auto [it, fresh] = m_work.try_emplace(tenant);
+    Bucket& b = it->second;
+    if (fresh) b.tokens = per_minute;
+    else b.tokens = std::min(per_minute, b.tokens + rate * std::chrono::duration<double>(now - b.last).count());
+    b.last = now;
+    // A request is taken while the bucket holds anything, and may overdraw
+    // it: one request larger than a minute's quota is not refused forever.
+    if (b.tokens <= 0.0) {
+        const int retry = int(std::ceil(-b.tokens / rate + 1e-9));
+        char msg[200];
+        std::snprintf(msg, sizeof msg,
+                      "quota exceeded: more than %.1f predicted seconds of work per minute (--quota-work-seconds); "
+                      "this request is predicted at %.2f s",
+                      per_minute, predicted_seconds);
+        throw ApiError(429, "quota_exceeded", msg, {{"Retry-After", std::to_string(std::max(1, retry))}})
+            .with_details({{"parameter", "--quota-work-seconds"}, {"predicted", predicted_seconds},
+                           {"limit", per_minute}});
+    }
+    b.tokens -= predicted_seconds;
 }
 
 } // namespace pmd

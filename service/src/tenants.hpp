@@ -28,6 +28,7 @@ struct TenantQuotas {
     std::size_t bytes = std::size_t(4) << 30;     // --quota-bytes (uploads as stored)
     std::size_t builds = 8;                       // --quota-builds (queued or building)
     double frames_per_second = 0.0;               // --quota-frames-per-second (0: unlimited)
+    double work_seconds_per_minute = 0.0;         // --quota-work-seconds: predicted seconds a minute (0: unlimited)
 };
 
 struct TenantUsage {
@@ -51,6 +52,9 @@ public:
     void check_upload(const std::string& tenant, std::size_t bytes, bool new_for_tenant, bool builds);
     // Throws ApiError 429 when the tenant's frame rate is used up.
     void take_frame(const std::string& tenant);
+    // Charges `predicted_seconds` of work to the tenant's --quota-work-seconds
+    // bucket; throws ApiError 429 with Retry-After when it is spent.
+    void take_work(const std::string& tenant, double predicted_seconds);
 
     const TenantQuotas& quotas() const { return m_quotas; }
 
@@ -67,6 +71,7 @@ private:
     };
     std::mutex m_bucket_mutex;
     std::map<std::string, Bucket> m_buckets;
+    std::map<std::string, Bucket> m_work; // --quota-work-seconds
 };
 
 } // namespace pmd

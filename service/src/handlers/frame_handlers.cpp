@@ -4,6 +4,7 @@
 #include "../api_error.hpp"
 #include "../camera_path.hpp"
 #include "../frame_job.hpp"
+#include "../request_cost.hpp"
 
 #include <photonmap/error.hpp>
 
@@ -46,13 +47,13 @@ struct WaitSlot {
 };
 
 // The scene's built assets, waiting up to wait_s for a build; cache errors as API errors.
-MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s) {
+MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, double wait_s, const std::string& tenant) {
     try {
         const std::optional<CacheEntryInfo> info = ctx.cache.info(id);
         if (info && info->status == BuildStatus::ready) return ctx.cache.acquire(id, std::chrono::milliseconds(0));
         const WaitSlot slot(ctx.config.limits.max_waiting_frames);
         if (!slot.held) wait_s = 0.0;
-        return ctx.cache.acquire(id, std::chrono::milliseconds(std::llround(wait_s * 1000.0)));
+        return ctx.cache.acquire(id, std::chrono::milliseconds(std::llround(wait_s * 1000.0)), tenant);
     } catch (const NotReady& e) {
         const int retry = e.progress >= 0.5 ? 1 : 2;
         char msg[160];
@@ -69,6 +70,7 @@ MapCache::Acquired acquire_assets(ServiceContext& ctx, const std::string& id, do
             throw ApiError(503, "not_ready", "the build was cancelled: " + std::string(e.what()), {{"Retry-After", "1"}});
         if (e.code == BuildError::invalid_scene) throw ApiError(422, "invalid_scene", e.what());
         if (e.code == BuildError::out_of_memory) throw ApiError(503, "out_of_memory", e.what());
+        if (e.code == BuildError::over_budget) throw ApiError(413, "too_costly", e.what());
         throw ApiError(500, "internal", std::string("the build failed: ") + e.what());
     }
 }
@@ -94,14 +96,54 @@ std::optional<pm::Camera> check_camera(const StoredScene& stored, const CameraSp
     return std::nullopt;
 }
 
+FramePrediction predict_frame(ServiceContext& ctx, const StoredScene& stored, const FrameQuery& query) {
+    FramePrediction p;
+    const std::optional<pm::WorkProfile> work = stored_work(stored);
+    if (!work) return p;
+    pm::RenderSettings rs = query.render;
+    if (query.region) {
+        rs.width = query.region->width();
+        rs.height = query.region->height();
+    }
+    const pm::FrameCost model = pm::estimate_frame(*work, stored.photon_settings, rs);
+    const CostCalibration::Prediction cal = ctx.costs.frame(stored.id, *work, stored.photon_settings, rs);
+    p.known = true;
+    p.model_seconds = model.seconds;
+    p.model_cold_seconds = model.cold_seconds;
+    p.cost = cal.cost;
+    p.calibrated = cal.calibrated;
+    // A stopping rule changes the work: a time budget caps it; a target error
+    // takes rounds of spp until the predicted noise reaches it.
+    if (query.target_error > 0.0 && p.cost.rmse > query.target_error) {
+        // Noise falls as one over the root of the samples: (rmse / target)^2
+        // times the samples at most (the maps' share only makes it stop sooner).
+        const double factor = (p.cost.rmse / query.target_error) * (p.cost.rmse / query.target_error);
+        p.cost.seconds *= std::min(64.0, factor);
+    }
+    if (query.time_budget > 0.0) {
+        p.cost.seconds = std::min(p.cost.seconds, query.time_budget);
+        p.cost.cold_seconds = std::min(p.cost.cold_seconds, query.time_budget);
+    }
+    return p;
+}
+
 HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const FrameQuery& query,
-                         const std::optional<pm::Camera>& path_camera) {
+                         const std::optional<pm::Camera>& path_camera, const std::string& tenant) {
     // Validate the camera before anything is built or queued.
     std::optional<pm::Camera> camera = path_camera ? path_camera : check_camera(stored, query.camera);
     if (!stored.corrupt.empty()) throw_corrupt(stored);
+    // What the frame will cost, refused (413) or charged to the tenant's work
+    // quota (429) before any build is waited for or any ray traced.
+    const FramePrediction predicted = predict_frame(ctx, stored, query);
+    if (predicted.known) {
+        admit_frame(cost_budgets(ctx.config), predicted.cost, query.render);
+        ctx.tenants.take_work(tenant, predicted.cost.seconds);
+    }
 
-    const MapCache::Acquired acquired = acquire_assets(ctx, stored.id, query.wait_seconds);
+    const MapCache::Acquired acquired = acquire_assets(ctx, stored.id, query.wait_seconds, tenant);
     const AssetsPtr& assets = acquired.assets;
+    const bool cold = assets->frames_started.fetch_add(1) == 0;
+    const double predicted_s = cold ? predicted.cost.cold_seconds : predicted.cost.seconds;
 
     auto job = std::make_shared<FrameJob>();
     // A scene camera comes from the loaded scene: exactly what the library
@@ -121,10 +163,19 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     job->aux_layers = query.aux_layers && query.format == ImageFormat::exr;
     job->scene_id = stored.id;
     job->region = query.region;
+    job->target_error = query.target_error;
+    job->time_budget = query.time_budget;
+    job->predicted_seconds = predicted_s;
     std::future<FrameResult> result = job->promise.get_future();
 
     try {
-        ctx.renders.submit({[job] { job->run(); }, job->cancel});
+        RenderQueue::Job queued;
+        queued.cancel = job->cancel;
+        queued.tenant = tenant;
+        queued.cost = job->first_slice_seconds();
+        queued.remaining = predicted_s;
+        queued.slice = [job] { return job->slice(); };
+        ctx.renders.submit(std::move(queued));
     } catch (const QueueFull& e) {
         ctx.metrics.renders_rejected.inc();
         throw ApiError(429, "queue_full",
@@ -156,6 +207,9 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
         throw ApiError(503, "not_ready", "the render was dropped (the server is shutting down)", {{"Retry-After", "1"}});
     }
     ctx.metrics.frames_rendered.inc();
+    if (predicted.known)
+        ctx.costs.observe(stored.id, cold ? predicted.model_cold_seconds : predicted.model_seconds, frame.gather_s,
+                          frame.error, frame.mean_spp);
 
     HttpResponse r;
     r.status = 200;
@@ -168,18 +222,64 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
     r.header("X-Photonmap-Cache", acquired.hit ? "hit" : "miss");
     r.header("X-Photonmap-Scene", stored.id);
     r.header("X-Photonmap-Layers", frame.layers);
+    char num[48];
+    std::snprintf(num, sizeof num, "%.4f", predicted_s);
+    if (predicted.known) r.header("X-Photonmap-Predicted-Seconds", num);
+    std::snprintf(num, sizeof num, "%.6f", frame.error.rmse);
+    r.header("X-Photonmap-Error", num);
+    std::snprintf(num, sizeof num, "noise=%.6f, photon_map=%.6f", frame.error.noise, frame.error.photon_map);
+    r.header("X-Photonmap-Error-Parts", num);
+    r.header("X-Photonmap-Stopped-By", frame.stopped_by);
+    r.header("X-Photonmap-Rounds", std::to_string(frame.rounds));
     if (query.region)
         r.header("X-Photonmap-Region", std::to_string(query.region->x0) + "," + std::to_string(query.region->y0) + "," +
                                            std::to_string(query.region->x1) + "," + std::to_string(query.region->y1));
     return r;
 }
 
+namespace {
+
+// GET /v1/scenes/{id}/estimate: what a frame with these parameters would
+// cost and how close it would come, without rendering (or building) anything.
+HttpResponse estimate_frame(ServiceContext& ctx, const HttpRequest& req) {
+    const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
+    const FrameQuery query = parse_frame_query(req.query, ctx.config.limits, true);
+    (void)check_camera(stored, query.camera);
+    const std::optional<pm::WorkProfile> work = stored_work(stored);
+    if (!work)
+        throw ApiError(409, "conflict", "scene " + stored.id + " was stored without a work profile; upload it again");
+    const FramePrediction frame = predict_frame(ctx, stored, query);
+    const pm::BuildCost build = pm::estimate_build(*work, stored.photon_settings);
+    const std::optional<CacheEntryInfo> entry = ctx.cache.info(stored.id);
+    const pm::CostBounds bounds = pm::cost_bounds();
+    nlohmann::json j = {{"build_seconds", build.seconds},
+                        {"build_bytes", build.peak_bytes},
+                        {"map_bytes", build.map_bytes},
+                        {"maps_ready", entry && entry->status == BuildStatus::ready},
+                        {"frame_seconds", frame.cost.seconds},
+                        {"cold_frame_seconds", frame.cost.cold_seconds},
+                        {"samples_per_pixel", frame.cost.samples_per_pixel},
+                        {"rmse", frame.cost.rmse},
+                        {"calibrated", frame.calibrated},
+                        {"bounds", {{"build_seconds", bounds.build_seconds},
+                                    {"build_bytes", bounds.build_bytes},
+                                    {"frame_seconds", bounds.frame_seconds},
+                                    {"rmse", bounds.rmse}}},
+                        {"limits", {{"max_build_bytes", cost_budgets(ctx.config).max_build_bytes},
+                                    {"max_build_seconds", cost_budgets(ctx.config).max_build_seconds},
+                                    {"max_frame_seconds", cost_budgets(ctx.config).max_frame_seconds}}}};
+    return json_response(200, j.dump());
+}
+
+} // namespace
+
 void register_frame_routes(Router& router, ServiceContext& ctx) {
+    router.add("GET", "/v1/scenes/{id}/estimate", [&ctx](const HttpRequest& req) { return estimate_frame(ctx, req); });
     router.add("GET", "/v1/scenes/{id}/frame", [&ctx](const HttpRequest& req) {
         const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
         const FrameQuery query = parse_frame_query(req.query, ctx.config.limits, true);
         ctx.tenants.take_frame(req.tenant);
-        return serve_frame(ctx, stored, query, std::nullopt);
+        return serve_frame(ctx, stored, query, std::nullopt, req.tenant);
     });
 }
 

@@ -65,7 +65,7 @@ HttpResponse path_frame(ServiceContext& ctx, const HttpRequest& req) {
                                              std::to_string(path->poses.size()) + " frames)");
     const FrameQuery query = parse_frame_query(req.query, ctx.config.limits, false);
     ctx.tenants.take_frame(req.tenant);
-    return serve_frame(ctx, stored, query, path->poses[i].camera());
+    return serve_frame(ctx, stored, query, path->poses[i].camera(), req.tenant);
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 #include "../content_hash.hpp"
 #include "../gltf_precheck.hpp"
 #include "../query_params.hpp"
+#include "../request_cost.hpp"
 #include "../scene_builder.hpp"
 #include "../scene_resource.hpp"
 
@@ -76,11 +77,18 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         } catch (const pm::Cancelled&) {
             throw ApiError(503, "not_ready", "the server is shutting down", {{"Retry-After", "1"}});
         }
+        // What the build will cost, from a pilot trace: refused (413) before
+        // anything is stored when it cannot fit the budgets.
+        const pm::WorkProfile work = pm::profile_work(*scene, settings);
+        const pm::BuildCost predicted = pm::estimate_build(work, settings);
+        admit_build(cost_budgets(ctx.config), predicted);
+        if (queues_build) ctx.tenants.take_work(req.tenant, predicted.seconds);
         StoredScene stored;
         stored.id = id;
         stored.photon_settings = settings;
         stored.lighting = lighting;
         stored.summary = summarize(*scene);
+        stored.summary["work"] = work_json(work);
         stored.upload_bytes = bytes.size();
         stored.created = now_iso8601();
         stored.name = name;
@@ -90,9 +98,14 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
             ctx.metrics.scenes_uploaded.inc();
             if (known) ctx.cache.erase(id); // a failed build of the corrupt copy
         }
-        if (ctx.config.build_on_upload) ctx.cache.ensure(id, created ? scene : nullptr);
-    } else if (ctx.config.build_on_upload) {
-        ctx.cache.ensure(id); // rebuilds maps evicted or lost in a restart
+        if (ctx.config.build_on_upload) ctx.cache.ensure(id, created ? scene : nullptr, req.tenant);
+    } else {
+        if (const std::optional<pm::WorkProfile> work = stored_work(*known)) {
+            const pm::BuildCost predicted = pm::estimate_build(*work, settings);
+            admit_build(cost_budgets(ctx.config), predicted);
+            if (queues_build) ctx.tenants.take_work(req.tenant, predicted.seconds);
+        }
+        if (ctx.config.build_on_upload) ctx.cache.ensure(id, nullptr, req.tenant); // maps evicted or lost in a restart
     }
     const std::optional<StoredScene> stored = ctx.scenes.get(id);
     if (!stored) throw ApiError(409, "conflict", "scene " + id + " was deleted while being uploaded");
@@ -128,7 +141,7 @@ void register_scene_routes(Router& router, ServiceContext& ctx) {
     // gets there. The listing above only reports.
     router.add("GET", "/v1/scenes/{id}", [&ctx](const HttpRequest& req) {
         const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
-        if (stored.corrupt.empty() && !ctx.cache.info(stored.id)) ctx.cache.ensure(stored.id);
+        if (stored.corrupt.empty() && !ctx.cache.info(stored.id)) ctx.cache.ensure(stored.id, nullptr, req.tenant);
         return json_response(200, resource_of(ctx, stored).dump());
     });
 

@@ -4,6 +4,7 @@
 #include "../map_cache.hpp"
 #include "../metrics.hpp"
 #include "../path_store.hpp"
+#include "../request_cost.hpp"
 #include "../render_queue.hpp"
 #include "../router.hpp"
 #include "../scene_loader.hpp"
@@ -22,8 +23,9 @@ struct ServiceContext {
     MapCache& cache;
     RenderQueue& renders;
     Metrics& metrics;
-    SceneLoader& loader; // uploads load here, once per id (issue 12, H4)
-    Tenants& tenants;    // who sees which scene, quotas (issue 12)
+    SceneLoader& loader; // uploads load here, once per id
+    Tenants& tenants;    // who sees which scene, quotas
+    CostCalibration& costs; // frame predictions calibrated by each scene's frames
     // Set by main on SIGTERM with --drain-seconds: /healthz answers 503 so that
     // proxies and Kubernetes stop sending new work.
     const std::atomic<bool>* draining = nullptr;
