@@ -5,16 +5,30 @@
 #include "../sampling/rng.hpp"
 #include <photonmap/frame.hpp>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace pm::detail {
 
-// One pixel in about this many takes a second, independent estimate where the
-// frame took one sample (the noise term's probes; a few per cent more samples).
-constexpr std::uint64_t kProbeEvery = 16;
+// The probes of the noise term: every pixel is a probe with a probability
+// of at least 1 / kProbeEvery, more where the frame differs from its
+// neighbours (edges, highlights, fireflies: where the variance lives), and
+// each probe counts with the inverse of its probability, so the estimate
+// stays unbiased while the heavy tail is sampled (about 1 pixel in 8).
+constexpr double kProbeEvery = 16.0;
 
-inline bool is_probe_pixel(std::uint64_t seed, std::uint64_t pixel) {
-    return mix64(mix64(seed ^ 0x2545f4914f6cdd1dULL) ^ mix64(pixel)) % kProbeEvery == 0;
+// A uniform number in [0, 1) for the pixel, fixed by the seed.
+inline double probe_draw(std::uint64_t seed, std::uint64_t pixel) {
+    return double(mix64(mix64(seed ^ 0x2545f4914f6cdd1dULL) ^ mix64(pixel)) >> 11) * 0x1.0p-53;
+}
+
+// The probability of probing a pixel whose largest difference to its four
+// neighbours is `d`, where `d_rms` is that difference's RMS over the frame.
+inline double probe_probability(double d, double d_rms) {
+    const double base = 1.0 / kProbeEvery;
+    if (!(d_rms > 0.0)) return base;
+    const double r = d / (4.0 * d_rms);
+    return std::min(1.0, base + r * r);
 }
 
 // The photon maps' share of the RMSE: the error the indirect and caustic

@@ -269,29 +269,53 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         put_pixel(x, y, ps);
         counts[out_pixel(x, y)].finite = ps.finite;
     };
-    // The noise term of the error estimate: at probe pixels (one in
-    // kProbeEvery, picked by a hash of the pixel's index; every pixel of a
-    // small region) a second, independent estimate with the same structure
-    // as the pixel's own (its first pass, its adaptive batch if it was
-    // refined, the rounds) is taken from streams of its own. The two are
-    // independent draws of one estimator, so half their squared difference
-    // estimates the variance of the pixel's value, stratification included
-    // (which the spread of a pixel's samples would overstate).
+    // The noise term of the error estimate: at probe pixels
+    // (error_estimate.hpp) a second, independent estimate with the same
+    // structure as the pixel's own (its first pass, its adaptive batch if
+    // it was refined, the rounds) is taken from streams of its own. The two
+    // are independent draws of one estimator, so half their squared
+    // difference estimates the variance of the pixel's value,
+    // stratification included (which the spread of a pixel's samples would
+    // overstate); each probe counts with the inverse of its probability.
     struct Probe {
         int x = 0, y = 0;
-        PixelSum b;       // the second estimate's sums
-        int batches = 0;  // sample batches replicated so far
-        double d2 = 0.0;  // mean over channels of (pixel - second estimate)^2
+        double weight = 1.0; // 1 / the probability it was probed with
+        PixelSum b{};        // the second estimate's sums
+        int batches = 0;     // sample batches replicated so far
+        double d2 = 0.0;     // mean over channels of (pixel - second estimate)^2
         bool valid = false;
     };
     std::vector<Probe> probes;
-    {
-        const bool all = std::uint64_t(rw) * std::uint64_t(rh) < 64ull * detail::kProbeEvery;
+    auto pick_probes = [&] {
+        const auto& img = *frame.layers[std::size_t(Layer::combined)];
+        auto lum = [&](int x, int y) {
+            const std::size_t o = out_index(x, y);
+            return (double(img.rgb[o]) + img.rgb[o + 1] + img.rgb[o + 2]) / 3.0;
+        };
+        std::vector<float> diff(std::size_t(rw) * rh, 0.0f);
+        double sum2 = 0.0;
         for (int y = region.y0; y < region.y1; ++y)
-            for (int x = region.x0; x < region.x1; ++x)
-                if (all || detail::is_probe_pixel(settings.seed, std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x)))
-                    probes.push_back({x, y});
-    }
+            for (int x = region.x0; x < region.x1; ++x) {
+                const double v = lum(x, y);
+                double d = 0.0;
+                if (x > region.x0) d = std::max(d, std::abs(v - lum(x - 1, y)));
+                if (x + 1 < region.x1) d = std::max(d, std::abs(v - lum(x + 1, y)));
+                if (y > region.y0) d = std::max(d, std::abs(v - lum(x, y - 1)));
+                if (y + 1 < region.y1) d = std::max(d, std::abs(v - lum(x, y + 1)));
+                if (!std::isfinite(d)) d = 0.0;
+                diff[out_pixel(x, y)] = float(d);
+                sum2 += d * d;
+            }
+        const double d_rms = std::sqrt(sum2 / std::max(1.0, double(rw) * double(rh)));
+        // A small region is probed whole (its estimate would rest on a handful of pixels).
+        const bool all = double(rw) * double(rh) < 64.0 * detail::kProbeEvery;
+        for (int y = region.y0; y < region.y1; ++y)
+            for (int x = region.x0; x < region.x1; ++x) {
+                const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
+                const double p = all ? 1.0 : detail::probe_probability(diff[out_pixel(x, y)], d_rms);
+                if (detail::probe_draw(settings.seed, pixel) < p) probes.push_back({x, y, 1.0 / p});
+            }
+    };
     // The probe's batches follow the pixel's: 0 the first pass, 1 the
     // adaptive batch (refined pixels), then one per round.
     auto probe_batch = [&](Probe& pr, int batch, detail::ComponentClock& clock) {
@@ -327,12 +351,12 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             detail::enable_flush_to_zero();
             update_probe(probes[i], rounds_taken);
         });
-        double sum = 0.0; // in probe order: the same whatever the thread count
+        double sum = 0.0, weights = 0.0; // in probe order: the same whatever the thread count
         std::uint64_t n = 0;
         for (const Probe& pr : probes)
-            if (pr.valid) sum += pr.d2, ++n;
+            if (pr.valid) sum += pr.weight * pr.d2, weights += pr.weight, ++n;
         frame.error.probe_pixels = n;
-        return n > 0 ? std::sqrt(0.5 * sum / double(n)) : 0.0;
+        return weights > 0.0 ? std::sqrt(0.5 * sum / weights) : 0.0;
     };
     static_assert(kTile % kQuad == 0, "a tile of the first pass holds whole quads");
     detail::run_in_arena(options.threads, [&] {
@@ -358,6 +382,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         frame.error.rmse = std::hypot(frame.error.noise, frame.error.photon_map);
         return std::chrono::duration<double>(Clock::now() - tn).count();
     };
+    pick_probes();
     double error_seconds = assess();
     const bool rules = options.target_error > 0.0 || options.time_budget > 0.0;
     if (rules) {
