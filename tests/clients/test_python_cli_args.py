@@ -15,6 +15,22 @@ def test_upload_photon_settings_map_to_api_names():
     assert a.server == "http://127.0.0.1:8080"
 
 
+def test_upload_light_flags():
+    a = parse_args(["upload", "s.glb", "--environment", "0.1,0.2,0.3", "--no-default-light"])
+    assert a.environment == (0.1, 0.2, 0.3) and a.default_light is False
+    assert parse_args(["upload", "s.glb", "--environment", "2"]).environment == (2.0, 2.0, 2.0)
+    a = parse_args(["upload", "s.glb"])
+    assert a.environment is None and a.default_light is None  # left to the server
+    assert "environment" not in settings_from_args(a)
+
+
+@pytest.mark.parametrize("value", ["1,2", "-1,0,0", "nan", "white"])
+def test_upload_refuses_a_bad_environment(value, capsys):
+    with pytest.raises(SystemExit) as e:
+        parse_args(["upload", "s.glb", "--environment", value])
+    assert e.value.code == 2 and "radiance" in capsys.readouterr().err
+
+
 def test_upload_rejects_bad_toggle(capsys):
     with pytest.raises(SystemExit) as e:
         parse_args(["upload", "s.glb", "--global-map", "maybe"])

@@ -114,3 +114,33 @@ def test_unreachable_server_exits_3():
     r = subprocess.run([sys.executable, "-m", "photonmap_client", "--server", f"http://127.0.0.1:{free_port()}",
                         "health"], capture_output=True, text=True, timeout=30, env=env)
     assert r.returncode == 3 and "cannot reach" in r.stderr
+
+
+def test_upload_takes_the_light_parameters(server, scene_path):
+    r = cli(server, "upload", scene_path, "--global-photons", "20000", "--caustic-photons", "50000",
+            "--environment", "0.25,0.5,1", "--no-default-light", "--no-wait", "--quiet")
+    sid = r.stdout.strip()
+    status = json.loads(cli(server, "status", sid, "--json").stdout)
+    assert status["lighting"] == {"environment": [0.25, 0.5, 1.0], "default_light": False}
+    assert any(light["type"] == "environment" for light in status["lights"]), status["lights"]
+    cli(server, "delete", sid)
+
+
+def test_scenes_lists_names(server, scene_id):
+    r = cli(server, "scenes")
+    line = next(ln for ln in r.stdout.splitlines() if ln.startswith(scene_id))
+    assert "cornell-glass.gltf" in line.split()[1], r.stdout
+
+
+def test_a_gltf_whose_bin_is_missing_is_a_one_line_error(tmp_path):
+    from conftest import free_port
+    gltf = tmp_path / "scene.gltf"
+    gltf.write_text(json.dumps({"asset": {"version": "2.0"},
+                                "buffers": [{"uri": "scene.bin", "byteLength": 12}]}))
+    env = dict(os.environ, PYTHONPATH=str(SRC))
+    r = subprocess.run([sys.executable, "-m", "photonmap_client", "--server", f"http://127.0.0.1:{free_port()}",
+                        "upload", str(gltf)], capture_output=True, text=True, timeout=30, env=env)
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "scene.bin" in lines[0] and lines[0].startswith("photonmap-client: upload:"), lines

@@ -236,6 +236,21 @@ def test_upload_sends_bytes_type_and_settings(fake, tmp_path):
         c.upload_scene(b"{}", photons=3)
 
 
+def test_upload_sends_the_light_parameters_the_server_takes(fake):
+    state, c = fake
+    c.upload_scene(b"{}", name="a", environment=(0.25, 0.5, 1), default_light=False)
+    assert state.requests[-1][1] == "/v1/scenes?environment=0.25,0.5,1&default_light=false&name=a"
+    c.upload_scene(b"{}", name="b", environment=2, default_light=True)
+    assert state.requests[-1][1] == "/v1/scenes?environment=2,2,2&default_light=true&name=b"
+    c.upload_scene(b"{}", name="c")
+    assert state.requests[-1][1] == "/v1/scenes?name=c"
+    for bad in ((1, 2), (-1, 0, 0), (float("nan"),) * 3, "white"):
+        with pytest.raises(ValueError, match="environment"):
+            c.upload_scene(b"{}", environment=bad)
+    with pytest.raises(ValueError, match="default_light"):
+        c.upload_scene(b"{}", default_light="false")
+
+
 def test_typed_error_carries_code_and_message(fake):
     _, c = fake
     with pytest.raises(NotFound) as e:

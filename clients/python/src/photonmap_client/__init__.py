@@ -20,7 +20,7 @@ from .errors import (ApiError, BadRequest, BuildFailed, BuildTimeout, Conflict, 
 from .client import (DEFAULT_SERVER, LAYERS, PHOTON_SETTINGS, RENDER_SETTINGS, Client,  # noqa: E402
                      Frame, Upload, parse_metrics, parse_server_timing)
 from .camera_path import orbit_poses, path_body_from_json  # noqa: E402
-from .glb_pack import pack_glb  # noqa: E402
+from .glb_pack import PackError, pack_glb  # noqa: E402
 from .tiles import TiledFrame, render_tiled, tile_regions  # noqa: E402
 
 __all__ = [
@@ -30,5 +30,5 @@ __all__ = [
     "PhotonmapError", "ServerUnreachable", "BuildFailed", "BuildTimeout", "ApiError", "BadRequest",
     "Unauthorized",
     "NotFound", "MethodNotAllowed", "Conflict", "PayloadTooLarge", "UnsupportedMediaType",
-    "InvalidScene", "QueueFull", "NotReady", "InternalError", "RenderTimeout", "OutOfMemory", "pack_glb",
+    "InvalidScene", "QueueFull", "NotReady", "InternalError", "RenderTimeout", "OutOfMemory", "PackError", "pack_glb",
 ]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import sys
@@ -20,6 +21,7 @@ from .camera_path import (DEFAULT_UP, frame_filename, format_from_filename, orbi
                           parse_vec3, path_body_from_json)
 from .client import DEFAULT_SERVER, LAYERS, Client, Frame
 from .errors import ApiError, BuildFailed, BuildTimeout, PhotonmapError, ServerUnreachable
+from .glb_pack import PackError
 from .progress import ProgressBar
 
 EXIT_OK, EXIT_API, EXIT_USAGE, EXIT_UNREACHABLE, EXIT_BUILD = 0, 1, 2, 3, 4
@@ -64,6 +66,18 @@ def _vec3(value: str):
         return parse_vec3(value)
     except ValueError as e:
         raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _radiance(value: str):
+    """``--environment``: one number (grey) or R,G,B, each finite and >= 0."""
+    parts = value.split(",")
+    try:
+        rgb = tuple(float(p) for p in parts) if len(parts) == 3 else (float(value),) * 3
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected R,G,B or one number (a radiance), got {value!r}") from None
+    if not all(math.isfinite(c) and c >= 0 for c in rgb):
+        raise argparse.ArgumentTypeError(f"radiance components must be finite and >= 0, got {value!r}")
+    return rgb
 
 
 def _positive_int(value: str) -> int:
@@ -124,6 +138,12 @@ def build_parser() -> argparse.ArgumentParser:
     up = command("upload", "upload a GLB/glTF scene and wait for its photon maps")
     up.add_argument("scene", metavar="SCENE", help="a .glb or self-contained .gltf file")
     _add_settings(up, _PHOTON_FLAGS, "photon settings")
+    light = up.add_argument_group("light (part of the scene id)")
+    light.add_argument("--environment", type=_radiance, metavar="R,G,B",
+                       help="a constant environment light of this radiance around the scene (one number: grey)")
+    light.add_argument("--no-default-light", dest="default_light", action="store_false", default=None,
+                       help="a scene with no light stays black (default: the server gives it a uniform white "
+                            "environment of radiance 1, with a warning)")
     up.add_argument("--no-wait", action="store_true", help="return once uploaded, do not wait for the build")
     up.add_argument("--wait-timeout", type=float, default=600.0, metavar="S",
                     help="give up waiting for the build after S seconds (default 600)")
@@ -250,7 +270,8 @@ def _err(msg: str) -> None:
 
 # -- commands -------------------------------------------------------------------------
 def cmd_upload(c: Client, args) -> int:
-    up = c.upload_scene(args.scene, **settings_from_args(args))
+    up = c.upload_scene(args.scene, environment=args.environment, default_light=args.default_light,
+                        **settings_from_args(args))
     scene = up.scene
     if not args.quiet:
         print(f"{'uploaded' if up.created else 'already uploaded'}: {up.id}", file=sys.stderr)
@@ -358,8 +379,10 @@ def cmd_scenes(c: Client, args) -> int:
     if args.json:
         print(json.dumps(scenes, indent=2))
     else:
+        width = max([len(s.get("name") or "-") for s in scenes] + [4])
         for s in scenes:
-            print(f"{s.get('id')}  {s.get('status')}  {s.get('triangles', '?')} triangles")
+            print(f"{s.get('id')}  {(s.get('name') or '-'):<{width}}  {s.get('status')}  "
+                  f"{s.get('triangles', '?')} triangles")
     return EXIT_OK
 
 
@@ -398,6 +421,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ServerUnreachable as e:
         _err(f"cannot reach {args.server}: {e}")
         return EXIT_UNREACHABLE
+    except PackError as e:
+        _err(f"{args.command}: {e}")
+        return EXIT_USAGE
     except (BuildFailed, BuildTimeout) as e:
         _err(str(e))
         return EXIT_BUILD

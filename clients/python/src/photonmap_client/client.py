@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import http.client
 import json
+import math
 import os
 import socket
 import threading
@@ -166,6 +167,26 @@ def _query_value(value) -> str:
     if isinstance(value, (list, tuple)):
         return format_vec3(value)
     return str(value)
+
+
+def lighting_params(environment=None, default_light: bool | None = None) -> dict[str, str]:
+    """The upload's light parameters: ``environment`` a constant radiance
+    (one number for grey, or ``(r, g, b)``, each >= 0) and ``default_light``
+    (False: a scene with no light stays black instead of getting the server's
+    uniform white environment). ``None`` leaves either to the server."""
+    out: dict[str, str] = {}
+    if environment is not None:
+        rgb = (environment,) * 3 if isinstance(environment, (int, float)) else tuple(environment)
+        if len(rgb) != 3 or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and
+                                    math.isfinite(c) and c >= 0 for c in rgb):
+            raise ValueError(f"environment is a radiance R,G,B of three finite numbers >= 0 (or one for grey), "
+                             f"got {environment!r}")
+        out["environment"] = format_vec3(rgb)
+    if default_light is not None:
+        if not isinstance(default_light, bool):
+            raise ValueError(f"default_light is True or False, got {default_light!r}")
+        out["default_light"] = "true" if default_light else "false"
+    return out
 
 
 def build_query(params: Mapping[str, object]) -> str:
@@ -339,15 +360,20 @@ class Client:
 
     # -- scenes ----------------------------------------------------------------------
     def upload_scene(self, scene: str | os.PathLike | bytes, *, content_type: str | None = None,
-                     name: str | None = None, **photon_settings) -> Upload:
+                     name: str | None = None, environment=None, default_light: bool | None = None,
+                     **photon_settings) -> Upload:
         """Posts a scene: a ``.glb`` or ``.gltf`` file name, or its bytes.
 
         A ``.gltf`` whose buffers or images are separate files is packed into
         one GLB first (the server reads no files an upload names). ``name``
         labels the scene in listings and the web viewer (default: the file
-        name). ``photon_settings`` are PhotonSettings fields
-        (``global_photons=20000``, ``caustics="off"``, ``quality="preview"``);
-        ``None`` values are left to the server.
+        name). ``environment`` (a radiance: one number or ``(r, g, b)``) puts
+        a constant environment light around the scene; ``default_light=False``
+        leaves a scene without lights black (see :func:`lighting_params`);
+        both are part of the scene id. ``photon_settings`` are PhotonSettings
+        fields (``global_photons=20000``, ``caustics="off"``,
+        ``quality="preview"``); ``None`` values are left to the server.
+        A ``.gltf`` naming a file that cannot be read raises ``PackError``.
         """
         unknown = set(photon_settings) - set(PHOTON_SETTINGS)
         if unknown:
@@ -355,6 +381,7 @@ class Client:
         q = photon_settings.get("quality")
         if q is not None and q not in QUALITIES:
             raise ValueError(f"unknown quality {q!r}; one of {', '.join(QUALITIES)}")
+        lighting = lighting_params(environment, default_light)
         if isinstance(scene, (bytes, bytearray, memoryview)):
             data, path = bytes(scene), None
         else:
@@ -366,7 +393,7 @@ class Client:
             if path.lower().endswith(".gltf") and not content_type and _gltf_needs_packing(data):
                 data, path = pack_glb(path), path[:-5] + ".glb"
         ctype = content_type or scene_content_type(path, data)
-        query = {**photon_settings, "name": name}
+        query = {**photon_settings, **lighting, "name": name}
         r = self.request("POST", "/v1/scenes", query=query, body=data, content_type=ctype)
         return Upload(r.json(), r.status == 202, r.headers.get("location"))
 
@@ -488,5 +515,5 @@ def _seg(s: str) -> str:
 
 __all__ = ["Client", "Frame", "Upload", "Response", "ApiError", "DEFAULT_SERVER", "LAYERS", "QUALITIES",
            "TONE_CURVES",
-           "PHOTON_SETTINGS", "RENDER_SETTINGS", "build_query", "frame_params", "parse_metrics",
+           "PHOTON_SETTINGS", "RENDER_SETTINGS", "build_query", "frame_params", "lighting_params", "parse_metrics",
            "parse_server_timing", "scene_content_type"]

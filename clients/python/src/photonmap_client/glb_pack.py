@@ -17,13 +17,16 @@ import struct
 import urllib.parse
 from pathlib import Path
 
+from .errors import PhotonmapError
+
 _IMAGE_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp",
                 ".ktx2": "image/ktx2"}
 _ALIGN = 8  # every slice starts 8-byte aligned (accessors need at most 4)
 
 
-class PackError(ValueError):
-    """The glTF cannot be packed (a missing or unsafe file, bad JSON)."""
+class PackError(PhotonmapError, ValueError):
+    """The glTF cannot be packed (a missing or unsafe file, bad JSON); the
+    message is one line naming the file."""
 
 
 def needs_packing(doc: dict) -> bool:
