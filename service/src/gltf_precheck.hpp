@@ -22,7 +22,8 @@ namespace pmd {
 bool is_scene_media_type(const std::string& content_type);
 
 // Reads the upload with `options` (whose json limits are limits.json) and
-// refuses, before any buffer is decoded: JSON past the limits (422
+// refuses, before any buffer is decoded: bytes that are neither a GLB (magic)
+// nor JSON (first byte), naming what they look like (422 invalid_scene); JSON past the limits (422
 // invalid_scene naming the flag), a GLB under a JSON media type (415), more
 // triangles once every node's mesh is instanced than --max-triangles (422
 // limit_exceeded: the loader's memory is about proportional to them, ~115
@@ -31,5 +32,11 @@ bool is_scene_media_type(const std::string& content_type);
 // library's pm::SceneError (422). `bytes` must outlive the input.
 pm::GltfInput read_upload(std::span<const unsigned char> bytes, const std::string& content_type,
                           const pm::LoadOptions& options, const Limits& limits);
+
+// Whether glTF JSON text names a buffer or image by a relative file name
+// (no scheme such as data: or http:, not an absolute path): a file beside
+// a multi-file .gltf, which photonmap-client would pack into the upload. For the message of a refused
+// upload only: it parses the text again.
+bool names_external_files(std::span<const unsigned char> json_text);
 
 } // namespace pmd

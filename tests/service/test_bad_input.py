@@ -33,6 +33,35 @@ def test_invalid_json(server):
     assert_error(server.upload(b"", SMALL_PHOTONS), 422, "invalid_scene")
 
 
+def test_bytes_that_are_neither_glb_nor_json_are_named(server):
+    """A JPEG (or any other file) posted as a scene is refused naming what it
+    is, not as JSON past a nesting limit that invites raising the limit."""
+    jpeg = b"\xff\xd8\xff\xe0\x00\x10JFIF\x00" + b"[" * 4096  # brackets in the payload, as a real JPEG has
+    for ctype in ("application/octet-stream", "model/gltf-binary", "model/gltf+json"):
+        err = assert_error(server.upload(jpeg, SMALL_PHOTONS, ctype), 422, "invalid_scene")
+        assert "neither a GLB" in err["message"] and "glTF JSON" in err["message"], err
+        assert "FF D8 FF E0" in err["message"] and "0xFF" in err["message"] and "JPEG" in err["message"], err
+        assert "--max-json-depth" not in err["message"], err
+    err = assert_error(server.upload(b"\x89PNG\r\n\x1a\n" + bytes(64), SMALL_PHOTONS), 422, "invalid_scene")
+    assert "PNG image" in err["message"], err
+    err = assert_error(server.upload(b"hello, not a scene", SMALL_PHOTONS), 422, "invalid_scene")
+    assert "neither a GLB" in err["message"] and "0x68" in err["message"], err
+    # JSON that is too deep still says so: that message is right for it.
+    assert_error(server.upload(b"[" * 1000, SMALL_PHOTONS), 422, "invalid_scene", "--max-json-depth")
+
+
+def test_a_multi_file_gltf_is_told_to_pack_into_a_glb(server, cornell):
+    """curl or the viewer sending a .gltf whose buffer is a file beside it."""
+    err = assert_error(server.upload(to_bytes(with_buffer_uri(cornell, "cornell.bin")), SMALL_PHOTONS), 422,
+                       "invalid_scene", "refused")
+    assert "photonmap-client upload" in err["message"] and "GLB" in err["message"], err
+    # Not for uris no client could pack (a server path, a URL).
+    for uri in ("/etc/hostname", "http://127.0.0.1:9/b.bin"):
+        err = assert_error(server.upload(to_bytes(with_buffer_uri(cornell, uri)), SMALL_PHOTONS), 422,
+                           "invalid_scene", "refused")
+        assert "photonmap-client" not in err["message"], err
+
+
 def test_out_of_range_accessors(server, cornell):
     stored = len(server.get("/v1/scenes").json()["scenes"])
     assert_error(server.upload(to_bytes(with_bad_accessor(cornell)), SMALL_PHOTONS), 422, "invalid_scene", "accessor")

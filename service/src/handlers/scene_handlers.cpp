@@ -54,6 +54,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     // input read here is what loads below (its JSON is parsed once).
     const pm::LoadOptions options = upload_options("upload", lighting, limits.json);
     const auto input = std::make_shared<pm::GltfInput>(read_upload(bytes, type, options, limits));
+    const bool is_glb = input->is_glb();
     const std::string id = scene_id(bytes, settings, lighting_key(lighting));
 
     int status = 200;
@@ -75,6 +76,14 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
             throw ApiError(503, "busy", std::string(e.what()) + "; retry later", {{"Retry-After", "2"}});
         } catch (const pm::Cancelled&) {
             throw ApiError(503, "not_ready", "the server is shutting down", {{"Retry-After", "1"}});
+        } catch (const pm::SceneError& e) {
+            // curl or the viewer sent a .gltf whose buffers or images are files beside it.
+            if (!is_glb && names_external_files(bytes))
+                throw ApiError(422, "invalid_scene",
+                               std::string(e.what()) +
+                                   "; this .gltf names separate files, which an upload cannot carry: pack them "
+                                   "into one GLB first (`photonmap-client upload FILE.gltf` does) or export a GLB");
+            throw;
         }
         StoredScene stored;
         stored.id = id;
