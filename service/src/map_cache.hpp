@@ -42,6 +42,7 @@ struct BuildRecord {
     pm::PhaseTimings timings;    // scene load + photon phases + total
     std::size_t scene_bytes = 0;
     std::size_t map_bytes = 0;
+    std::vector<std::string> layers; // the layers frames from these maps have (pm::planned_layers)
 };
 
 struct SceneAssets {

@@ -1,6 +1,8 @@
 #include "scene_builder.hpp"
 
 #include <photonmap/error.hpp>
+#include <photonmap/layers.hpp>
+#include <photonmap/render.hpp>
 
 #include <chrono>
 
@@ -91,6 +93,7 @@ BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::Thread
         rec.timings.push_back({"build total", seconds_since(t_start)});
         rec.scene_bytes = scene->bytes();
         rec.map_bytes = maps->bytes();
+        for (const pm::Layer l : pm::planned_layers(*scene, *maps)) rec.layers.push_back(pm::to_string(l));
         metrics.photons_traced.inc(rec.stats.global_emitted + rec.stats.caustic_emitted);
         metrics.kdtrees_built.inc(rec.stats.kd_trees_built);
         assets->scene = std::move(scene);

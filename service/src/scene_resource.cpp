@@ -109,6 +109,8 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
                      {"maps", record->map_bytes},
                      {"total", record->scene_bytes + record->map_bytes}};
         r["last_build_bytes"] = record->scene_bytes + record->map_bytes;
+        // What the renderer will fill, so clients need not re-derive it from effects and maps.
+        r["planned_layers"] = record->layers;
     }
     r["bytes"] = bytes;
     r["warnings"] = warnings;

@@ -251,6 +251,20 @@ def test_layer_the_scene_does_not_call_for_is_409(server):
     assert_error(server.get(f"/v1/scenes/{sid}/frame", params={**SMALL_FRAME, "layer": "caustic"}), 409,
                  "conflict", "caustic")
     assert server.get(f"/v1/scenes/{sid}/frame", params={**SMALL_FRAME, "layer": "indirect"}).status_code == 200
+    assert "caustic" not in server.scene(sid)["planned_layers"]
+
+
+def test_scene_lists_the_layers_its_frames_have(server, cornell_id):
+    """`planned_layers` is the renderer's plan for the built maps: what an EXR
+    frame carries (X-Photonmap-Layers), in the order of the layer table."""
+    s = server.scene(cornell_id)
+    planned = s["planned_layers"]
+    table = [layer["name"] for layer in s["layers"]]
+    assert planned == [name for name in table if name in planned], (planned, table)
+    assert {"combined", "direct", "caustic", "indirect", "photons"} <= set(planned)
+    r = server.get(f"/v1/scenes/{cornell_id}/frame", params={**SMALL_FRAME, "format": "exr"})
+    assert r.status_code == 200
+    assert r.headers["X-Photonmap-Layers"].split(",") == planned
 
 
 def test_frame_waits_for_a_build_then_503(server, cornell_bytes):
