@@ -6,6 +6,7 @@
 #include <photonmap/quality.hpp>
 #include <photonmap/settings_io.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -91,6 +92,14 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
     return s;
 }
 
+// The names of both settings structs, each once (seed is in both: --set seed=N sets both).
+std::vector<std::string> all_setting_names() {
+    std::vector<std::string> names = photon_setting_names();
+    for (const std::string& n : render_setting_names())
+        if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    return names;
+}
+
 const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
     const PhotonSettings p;
     const RenderSettings r;
@@ -173,8 +182,7 @@ const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
              setting("--global-map", "global_map", "auto|on|off", "build the global map (default auto)"),
              setting("--seed", "seed", "N", "seed of photons and camera samples" + d(p.seed)),
              {"--set", "KEY=VALUE", "any settings field, e.g. --set caustic_radius=0.01 (fields: " +
-                                        join(photon_setting_names(), ", ") + ", " +
-                                        join(render_setting_names(), ", ") + ")",
+                                        join(all_setting_names(), ", ") + ")",
               [](RenderCommand& rc, auto& f, auto& kv) {
                   const auto eq = kv.find('=');
                   if (eq == std::string::npos) throw SettingsError(f + ": expected KEY=VALUE, got '" + kv + "'");
@@ -242,11 +250,11 @@ bool is_help(const std::string& a) { return a == "--help" || a == "-h"; }
 std::string usage() {
     return R"(usage:
   photonmap render SCENE [options]   render a glTF/GLB scene to EXR + PNG
-  photonmap info SCENE [lights]      lights, materials and the effects the scene calls for
+  photonmap info SCENE [options]     lights, materials and the effects the scene calls for
   photonmap help [COMMAND]           this text, or every option of one command
   photonmap --version
 
-`photonmap render --help` describes every render option.
+`photonmap render --help` and `photonmap info --help` describe every option.
 Exit codes: 0 ok, 2 bad scene, 64 bad arguments, 130 interrupted (Ctrl-C), 1 anything else.
 )";
 }

@@ -47,14 +47,16 @@ int render_path(const pm::cli::RenderCommand& cmd, const pm::Scene& scene, const
         const auto t0 = std::chrono::steady_clock::now();
         const pm::Frame frame = pm::render(scene, maps, pm::path_camera(scene.cameras(), path.poses[i]), cmd.render,
                                            {progress, &pm::cli::interrupt_token(), cmd.threads});
-        for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: frame %zu: %s\n", i, w.c_str());
+        if (!cmd.quiet)
+            for (const std::string& w : frame.warnings) std::fprintf(stderr, "warning: frame %zu: %s\n", i, w.c_str());
         char suffix[16];
         std::snprintf(suffix, sizeof suffix, "_%04zu", i);
         std::filesystem::path exr = out.parent_path() / (out.stem().string() + suffix + ".exr");
         pm::write_exr(frame, exr);
         if (cmd.write_png) pm::write_png(frame, std::filesystem::path(exr).replace_extension(".png"), *layer);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("frame %zu/%zu  %.3f s  wrote %s\n", i + 1, path.poses.size(), s, exr.string().c_str());
+        if (!cmd.quiet)
+            std::printf("frame %zu/%zu  %.3f s  wrote %s\n", i + 1, path.poses.size(), s, exr.string().c_str());
     }
     return 0;
 }
