@@ -135,9 +135,66 @@ public:
         }
         std::vector<bool> on_path(m_model.nodes.size(), false);
         for (int r : roots) visit(r, glm::mat4(1.0f), on_path, 0);
+        m_degenerate.report(m_out.warnings, "degenerate triangle(s) dropped");
+        m_turned.report(m_out.warnings, "triangle(s) wound against their NORMALs turned to face the normals' way");
+        drop_unused_default_material();
     }
 
 private:
+    // Counts of one kind of triangle fix-up per primitive, reported as one
+    // warning: a mesh on many nodes, or many primitives, would otherwise
+    // repeat the same line for each.
+    class FixupTally {
+    public:
+        void add(const std::string& where, std::size_t count) {
+            if (count == 0) return;
+            total += count;
+            ++instances;
+            for (Group& g : groups)
+                if (g.where == where) {
+                    g.count += count;
+                    ++g.instances;
+                    return;
+                }
+            groups.push_back({where, count, 1});
+        }
+        void report(std::vector<std::string>& warnings, const std::string& what) const {
+            if (instances == 0) return;
+            if (instances == 1) {
+                warnings.push_back(groups[0].where + ": " + std::to_string(total) + " " + what);
+                return;
+            }
+            constexpr std::size_t kNamed = 4;
+            std::string text = std::to_string(total) + " " + what + " in " + std::to_string(instances) +
+                               " primitive instances: ";
+            for (std::size_t i = 0; i < std::min(kNamed, groups.size()); ++i) {
+                const Group& g = groups[i];
+                text += (i ? ", " : "") + g.where + " (" + std::to_string(g.count) +
+                        (g.instances > 1 ? " over " + std::to_string(g.instances) + " instances" : "") + ")";
+            }
+            if (groups.size() > kNamed) text += " and " + std::to_string(groups.size() - kNamed) + " more primitives";
+            warnings.push_back(text);
+        }
+
+    private:
+        struct Group {
+            std::string where;
+            std::size_t count = 0, instances = 0;
+        };
+        std::vector<Group> groups;
+        std::size_t total = 0, instances = 0;
+    };
+
+    // The glTF default material is listed (Scene::materials, `photonmap
+    // info`) only when some primitive has no material of its own. It is the
+    // last one, so dropping it moves no other index.
+    void drop_unused_default_material() {
+        for (const TriangleMesh& m : m_out.meshes)
+            if (m.material == m_default_material) return;
+        m_out.materials.pop_back();
+        m_out.material_textures.pop_back();
+    }
+
     void check_extensions() {
         for (const std::string& ext : m_model.extensionsRequired)
             if (!kSupportedExtensions.count(ext)) fail("extensionsRequired", "required extension " + ext + " is not supported");
@@ -318,11 +375,8 @@ private:
                 }
                 out.indices.insert(out.indices.end(), {a, b, c});
             }
-            if (dropped > 0)
-                m_out.warnings.push_back(where + ": " + std::to_string(dropped) + " degenerate triangle(s) dropped");
-            if (turned > 0)
-                m_out.warnings.push_back(where + ": " + std::to_string(turned) +
-                                         " triangle(s) wound against their NORMALs turned to face the normals' way");
+            m_degenerate.add(where, dropped);
+            m_turned.add(where, turned);
             if (out.indices.empty()) {
                 if (dropped > 0) fail(path, where + ": every triangle is degenerate (zero area)");
                 continue;
@@ -492,6 +546,7 @@ private:
     SceneData& m_out;
     GltfTextures m_textures;
     std::uint32_t m_default_material = 0;
+    FixupTally m_degenerate, m_turned;
 };
 
 } // namespace
