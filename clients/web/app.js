@@ -175,6 +175,12 @@ function setSceneInfo(scene) {
   const rows = [["id", scene.id]];
   if (scene.name) rows.unshift(["name", scene.name]);
   if (scene.triangles !== undefined) rows.push(["triangles", scene.triangles]);
+  const lighting = scene.lighting || {};
+  const light = [];
+  if (Array.isArray(lighting.environment)) light.push(`environment ${fmt(lighting.environment)}`);
+  if (lighting.default_light === false) light.push("no default light");
+  if (scene.default_light) light.push("the default light (the scene has none)");
+  if (light.length) rows.push(["light", light.join(", ")]);
   if (scene.lights) rows.push(["lights", scene.lights.map((l) => `${l.name || "?"} (${l.type})`).join(", ")]);
   if (scene.photons) {
     const p = scene.photons;
@@ -197,28 +203,14 @@ function setSceneInfo(scene) {
   }
 }
 
-// Which layers the scene has (mirrors the renderer's plan: each layer's
-// `source` says what the scene needs for it, e.g. a built photon map).
+// Which layers the scene's frames have: the server's plan (`planned_layers`,
+// listed once the maps are built), so the viewer never re-derives it. null
+// (only `combined` offered) until the server lists them.
 function availableLayers(scene) {
-  const fx = scene.effects || {};
-  const on = (name) => !!(fx[name] && fx[name].enabled);
-  const ps = scene.photon_settings || {};
-  const ph = scene.photons;
-  const built = (emittedKey, toggle, effect) => {
-    if (ph && scene.status === "ready") return Number(ph[emittedKey]) > 0;
-    if (toggle === "off") return false;
-    return toggle === "on" || effect;
-  };
-  const sources = {
-    always: true,
-    lights: on("light_reaches_scene") && (!scene.lights || scene.lights.length > 0),
-    specular: on("specular"),
-    caustic_map: built("caustic_emitted", ps.caustics, on("caustics")),
-    global_map: built("global_emitted", ps.global_map, on("diffuse")),
-    emission: on("emission") || on("environment"), // an environment is seen where rays escape
-  };
+  if (!scene || !Array.isArray(scene.planned_layers)) return null;
   const available = {};
-  for (const layer of scene.layers || LAYERS) available[layer.name] = !!sources[layer.source];
+  for (const layer of scene.layers || LAYERS) available[layer.name] = scene.planned_layers.includes(layer.name);
+  available.combined = true;
   return available;
 }
 
@@ -294,7 +286,11 @@ function frameUrl(stage, format = "png") {
   }
   params.set("width", String(preview ? Math.max(8, Math.round(width / 2)) : width));
   params.set("height", String(preview ? Math.max(8, Math.round(height / 2)) : height));
-  params.set("spp", String(stage === "full" ? intInput("spp", 4) : 1));
+  // With a preset the full frame takes its samples from it; quick and preview frames stay 1 spp.
+  const quality = $("quality").value;
+  if (stage !== "full") params.set("spp", "1");
+  else if (quality) params.set("quality", quality);
+  else params.set("spp", String(intInput("spp", 4)));
   params.set("layer", state.layer);
   if (format === "exr") {
     params.set("format", "exr"); // every layer, linear: no exposure or tone curve
@@ -310,7 +306,7 @@ function frameUrl(stage, format = "png") {
 
 function requestFrame({ preview = false } = {}) {
   if (!state.sceneId || !state.scene || state.scene.status !== "ready") return;
-  const progressive = $("progressive").checked && intInput("spp", 4) > 1;
+  const progressive = $("progressive").checked && ($("quality").value !== "" || intInput("spp", 4) > 1);
   state.pending = { stage: preview && $("preview").checked ? "preview" : progressive ? "quick" : "full" };
   showCamera();
   pump();
@@ -439,6 +435,40 @@ function contentType(file) {
   return file.type || "application/octet-stream";
 }
 
+// A radiance: one number (grey) or R,G,B, each finite and >= 0; null otherwise.
+function parseRadiance(text) {
+  const parts = text.split(",").map((p) => p.trim());
+  const rgb = (parts.length === 1 ? [parts[0], parts[0], parts[0]] : parts).map((p) => (p === "" ? NaN : Number(p)));
+  return rgb.length === 3 && rgb.every((c) => Number.isFinite(c) && c >= 0) ? rgb : null;
+}
+
+// POST /v1/scenes parameters: a quality preset or the photon counts, and the light switches.
+function uploadParams() {
+  const params = new URLSearchParams();
+  const quality = $("quality").value;
+  if (quality) params.set("quality", quality);
+  else {
+    for (const [id, key] of [["global-photons", "global_photons"], ["caustic-photons", "caustic_photons"]]) {
+      const v = $(id).value.trim();
+      if (v !== "") params.set(key, v);
+    }
+  }
+  if ($("environment-on").checked) {
+    const rgb = parseRadiance($("environment").value);
+    if (!rgb) throw new Error("environment radiance: give one number or R,G,B, each >= 0");
+    params.set("environment", rgb.join(","));
+  }
+  if (!$("default-light").checked) params.set("default_light", "false");
+  return params;
+}
+
+// The inputs a preset decides are greyed out while it is chosen.
+function showQuality() {
+  const preset = $("quality").value !== "";
+  for (const id of ["global-photons", "caustic-photons", "spp"]) $(id).disabled = preset;
+  $("environment").disabled = !$("environment-on").checked;
+}
+
 async function upload() {
   const file = $("scene-file").files[0];
   if (!file) return;
@@ -446,14 +476,10 @@ async function upload() {
   $("upload").disabled = true;
   try {
     const bytes = await file.arrayBuffer();
-    const params = new URLSearchParams();
-    for (const [id, key] of [["global-photons", "global_photons"], ["caustic-photons", "caustic_photons"]]) {
-      const v = $(id).value.trim();
-      if (v !== "") params.set(key, v);
-    }
+    const params = uploadParams();
     params.set("name", file.name);
     setBuildStatus({ status: "uploading", progress: 0 });
-    const response = await api(`v1/scenes?${params}`, {
+    const response = await api(`v1/scenes?${params.toString().replace(/%2C/g, ",")}`, {
       method: "POST", body: bytes, headers: { "Content-Type": contentType(file) },
     });
     const scene = await response.json();
@@ -628,6 +654,9 @@ function init() {
   for (const button of document.querySelectorAll("#layers button"))
     button.addEventListener("click", () => { if (!button.disabled) selectLayer(button.dataset.layer); });
   for (const id of ["width", "height", "spp", "filmic", "progressive"]) $(id).addEventListener("change", () => requestFrame());
+  $("quality").addEventListener("change", () => { showQuality(); requestFrame(); });
+  $("environment-on").addEventListener("change", showQuality);
+  showQuality();
   const showExposure = () => { $("exposure-value").textContent = `${$("exposure").value} EV`; };
   $("exposure").addEventListener("input", showExposure);
   $("exposure").addEventListener("change", () => { showExposure(); requestFrame(); });
@@ -647,4 +676,4 @@ function init() {
 document.addEventListener("DOMContentLoaded", init);
 
 // For tests and the console.
-window.photonmapViewer = { state, Orbit, initialView, availableLayers, formatServerTiming, LAYERS };
+window.photonmapViewer = { state, Orbit, initialView, availableLayers, formatServerTiming, parseRadiance, uploadParams, LAYERS };

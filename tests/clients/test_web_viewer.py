@@ -340,3 +340,67 @@ def test_bad_upload_shows_the_server_error(browser, tmp_path):
     assert browser.find_element(By.ID, "placeholder").is_displayed()
     assert browser.find_element(By.ID, "scene-info").text == ""
     assert "disabled" in browser.find_element(By.ID, "download-png").get_attribute("class")
+
+
+def test_layers_come_from_the_servers_plan(browser):
+    layers = browser.execute_script("return window.photonmapViewer.LAYERS")
+    assert len(layers) > 1  # the server's table, learnt from a scene resource
+    available = browser.execute_script(
+        "return window.photonmapViewer.availableLayers({layers: arguments[0], planned_layers: ['combined', 'direct']})",
+        layers)
+    assert available["direct"] and available["combined"]
+    assert not any(available[name] for name in available if name not in ("combined", "direct")), available
+    # Effects alone (no plan listed) are not re-derived into layers: only combined is offered.
+    everything = {k: {"enabled": True} for k in ("light_reaches_scene", "specular", "caustics", "diffuse", "emission")}
+    assert browser.execute_script(
+        "return window.photonmapViewer.availableLayers({layers: arguments[0], effects: arguments[1], status: 'ready'})",
+        layers, everything) is None
+
+
+def _empty_box() -> Path:
+    empty = REPO / "scenes" / "cornell-empty" / "cornell-empty.gltf"
+    if not empty.exists():
+        empty = Path("/work/shared/scenes/cornell-empty/cornell-empty.gltf")
+    if not empty.exists():
+        pytest.skip("cornell-empty.gltf not found")
+    return empty
+
+
+def test_a_bad_environment_radiance_is_refused_before_uploading(browser):
+    env_on = browser.find_element(By.ID, "environment-on")
+    assert not env_on.is_selected() and not browser.find_element(By.ID, "environment").is_enabled()
+    env_on.click()
+    set_value(browser, "environment", "bright")
+    browser.find_element(By.ID, "scene-file").send_keys(str(_empty_box()))
+    browser.find_element(By.ID, "upload").click()
+    box = browser.find_element(By.ID, "error")
+    wait(browser, lambda d: box.is_displayed() and "environment radiance" in box.text, 10, "the radiance error")
+    env_on.click()  # off again
+
+
+def test_light_switches_and_quality_preset_shape_upload_and_frames(browser, web_server):
+    from photonmap_client import Client
+    browser.get_log("browser")  # drop the bad uploads' expected 4xx lines
+    Select(browser.find_element(By.ID, "quality")).select_by_value("preview")
+    for preset_decides in ("global-photons", "caustic-photons", "spp"):
+        assert not browser.find_element(By.ID, preset_decides).is_enabled(), preset_decides
+    browser.find_element(By.ID, "environment-on").click()
+    set_value(browser, "environment", "0.5")
+    browser.find_element(By.ID, "default-light").click()  # off
+    browser.find_element(By.ID, "scene-file").send_keys(str(_empty_box()))
+    before = seq(browser)
+    browser.find_element(By.ID, "upload").click()
+    wait(browser, lambda d: seq(d) > before and "quality=preview" in frame_url(d), BUILD_TIMEOUT + 2 * FRAME_TIMEOUT,
+         "the preset's full frame")
+    url = frame_url(browser)
+    assert "spp=" not in url, url  # the preset decides the samples of the full frame
+    sid = browser.execute_script("return window.photonmapViewer.state.sceneId")
+    scene = Client(web_server, timeout=60).scene(sid)
+    assert scene["lighting"] == {"environment": [0.5, 0.5, 0.5], "default_light": False}, scene["lighting"]
+    assert scene["photon_settings"]["global_photons"] == 50_000  # the preview preset's count
+    assert any(light["type"] == "environment" for light in scene["lights"]), scene["lights"]
+    info = browser.find_element(By.ID, "scene-info").text
+    assert "environment 0.5,0.5,0.5" in info and "no default light" in info, info
+    assert severe_console_errors(browser) == []
+    Select(browser.find_element(By.ID, "quality")).select_by_value("")
+    assert browser.find_element(By.ID, "spp").is_enabled()
