@@ -209,7 +209,9 @@ def test_pick_an_uploaded_scene_disables_absent_layers(browser, web_server):
 
     browser.find_element(By.ID, "refresh-scenes").click()
     select = browser.find_element(By.ID, "scene-select")
-    wait(browser, lambda d: any(o.get_attribute("value") == up.id for o in Select(select).options), 10,
+    # Read in one script: the list is rebuilt while polling, so option elements go stale.
+    wait(browser, lambda d: up.id in d.execute_script(
+        "return Array.from(document.querySelectorAll('#scene-select option'), (o) => o.value)"), 10,
          "the scene list to show the new scene")
     before = seq(browser)
     Select(select).select_by_value(up.id)
