@@ -45,6 +45,7 @@ struct BuildRecord {
     std::size_t map_bytes = 0;
     double seconds = 0.0;        // the build, wall (load included)
     std::size_t peak_bytes = 0;  // resident bytes the build added at its peak (sampled at progress)
+    std::vector<std::string> layers; // the layers frames from these maps have (pm::planned_layers)
 };
 
 struct SceneAssets {
