@@ -156,6 +156,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--layer", choices=LAYERS, help="layer of a PNG (default combined; EXR has all)")
     _add_settings(r, _RENDER_FLAGS, "render settings")
     r.add_argument("--wait", type=float, metavar="S", help="seconds the server waits for a build in progress")
+    r.add_argument("--target-error", type=float, metavar="E",
+                   help="add rounds of samples until the frame's estimated RMSE is at most E")
+    r.add_argument("--time-budget", type=float, metavar="S",
+                   help="stop before a round of samples would end past S seconds")
+    r.add_argument("--estimate", action="store_true",
+                   help="print the predicted cost and RMSE of the frame and exit without rendering")
 
     pa = command("path", "create a camera path and save its frames")
     pa.add_argument("id", metavar="ID", help="scene id")
@@ -261,6 +267,8 @@ def describe_frame(f: Frame) -> str:
         parts.append(f"maps {f.cache}")
     if f.server_timing:
         parts.append(", ".join(f"{k} {v:.1f} ms" for k, v in f.server_timing.items()))
+    if f.error is not None:
+        parts.append(f"error {f.error:.4f} (stopped by {f.stopped_by or 'samples'})")
     return "; ".join(parts)
 
 
@@ -294,8 +302,19 @@ def cmd_upload(c: Client, args) -> int:
 
 
 def cmd_render(c: Client, args) -> int:
-    f = c.frame(args.id, camera=args.camera, eye=args.eye, target=args.target, up=args.up, yfov=args.yfov,
-                layer=args.layer, format=args.format, wait=args.wait, **settings_from_args(args))
+    params = dict(camera=args.camera, eye=args.eye, target=args.target, up=args.up, yfov=args.yfov,
+                  target_error=args.target_error, time_budget=args.time_budget, **settings_from_args(args))
+    try:
+        e = c.estimate(args.id, **params)
+        print(f"estimate: frame {e['frame_seconds']:.2f} s, RMSE {e['rmse']:.4f}"
+              f"{' (calibrated by this scene)' if e.get('calibrated') else ''}; build {e['build_seconds']:.2f} s"
+              f"{' (maps ready)' if e.get('maps_ready') else ''}", file=sys.stdout if args.estimate else sys.stderr)
+    except ApiError:
+        if args.estimate:
+            raise
+    if args.estimate:
+        return EXIT_OK
+    f = c.frame(args.id, layer=args.layer, format=args.format, wait=args.wait, **params)
     f.save(args.out)
     print(f"wrote {args.out} ({describe_frame(f)})", file=sys.stderr)
     return EXIT_OK

@@ -74,6 +74,35 @@ class Frame:
     def format(self) -> str:
         return "exr" if "exr" in self.content_type else "png"
 
+    def _header_float(self, name: str) -> float | None:
+        for key, value in self.headers.items():
+            if key.lower() == name:
+                try:
+                    return float(value)
+                except ValueError:
+                    return None
+        return None
+
+    @property
+    def error(self) -> float | None:
+        """The frame's own estimate of its RMSE against the converged image
+        (linear RGB, X-Photonmap-Error); None from a server that sends none."""
+        return self._header_float("x-photonmap-error")
+
+    @property
+    def predicted_seconds(self) -> float | None:
+        """What the server predicted the frame would take (X-Photonmap-Predicted-Seconds)."""
+        return self._header_float("x-photonmap-predicted-seconds")
+
+    @property
+    def stopped_by(self) -> str | None:
+        """The rule that ended the frame's sampling: samples, target_error,
+        time_budget, error_floor or round_limit (X-Photonmap-Stopped-By)."""
+        for key, value in self.headers.items():
+            if key.lower() == "x-photonmap-stopped-by":
+                return value
+        return None
+
     def save(self, path: str | os.PathLike) -> None:
         with open(path, "wb") as f:
             f.write(self.data)
@@ -200,13 +229,20 @@ def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = Non
                  yfov: float | None = None, layer: str | None = None, format: str | None = None,
                  wait: float | None = None, quality: str | None = None, exposure: float | None = None,
                  tonemap: str | None = None, aux: bool | None = None,
-                 region: Sequence[int] | None = None, **render_settings) -> dict[str, object]:
+                 region: Sequence[int] | None = None, target_error: float | None = None,
+                 time_budget: float | None = None, **render_settings) -> dict[str, object]:
     """Query parameters of the frame routes; checks what the client can check.
 
     ``quality`` a preset (baseline for the render settings), ``exposure`` and
     ``tonemap`` (clip|aces) shape a PNG, ``aux=True`` adds albedo/normal/Z to
     an EXR, ``region=(x0, y0, x1, y1)`` asks for a tile of the frame.
+    ``target_error=E`` adds rounds of samples until the frame's estimated
+    RMSE is at most E; ``time_budget=S`` stops before a round would end
+    past S seconds (``Frame.stopped_by`` says which rule ended it).
     """
+    for name, value in (("target_error", target_error), ("time_budget", time_budget)):
+        if value is not None and not (isinstance(value, (int, float)) and 0 < value <= 1e6):
+            raise ValueError(f"{name} must be a number in (0, 1e6], got {value!r}")
     if quality is not None and quality not in QUALITIES:
         raise ValueError(f"unknown quality {quality!r}; one of {', '.join(QUALITIES)}")
     if exposure is not None and not (isinstance(exposure, (int, float)) and 0 < exposure <= 1e6):
@@ -234,7 +270,7 @@ def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = Non
                                  "yfov": yfov}
     params.update(render_settings)
     params.update({"layer": layer, "format": format, "wait": wait, "quality": quality, "exposure": exposure,
-                   "tonemap": tonemap, "aux": aux,
+                   "tonemap": tonemap, "aux": aux, "target_error": target_error, "time_budget": time_budget,
                    "region": ",".join(str(int(v)) for v in region) if region is not None else None})
     return {k: v for k, v in params.items() if v is not None}
 
@@ -428,6 +464,13 @@ class Client:
             time.sleep(poll_interval)
 
     # -- frames ----------------------------------------------------------------------
+    def estimate(self, scene_id: str, **params) -> dict:
+        """``GET /v1/scenes/{id}/estimate``: what a frame with these parameters
+        (as :func:`frame_params`) would cost and how close it would come —
+        ``build_seconds``, ``build_bytes``, ``frame_seconds``, ``rmse`` and
+        more — without rendering anything."""
+        return self.request("GET", f"/v1/scenes/{_seg(scene_id)}/estimate", query=frame_params(**params)).json()
+
     def frame(self, scene_id: str, **params) -> Frame:
         """``GET /v1/scenes/{id}/frame``; keyword arguments as :func:`frame_params`."""
         return self._frame(f"/v1/scenes/{_seg(scene_id)}/frame", frame_params(**params))
