@@ -89,6 +89,7 @@ int run(pmd::ServiceConfig config) {
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
 
+    set_cost_scale(config.cost_scale);
     Metrics metrics;
     SceneStore scenes(config.data_dir);
     for (const std::string& w : scenes.startup_warnings()) std::fprintf(stderr, "photonmapd: warning: %s\n", w.c_str());
@@ -101,7 +102,7 @@ int run(pmd::ServiceConfig config) {
         MapCache::Ticket t;
         if (const std::optional<StoredScene> s = scenes.get(id))
             if (const std::optional<pm::WorkProfile> work = stored_work(*s)) {
-                const pm::BuildCost c = pm::estimate_build(*work, s->photon_settings);
+                const pm::BuildCost c = predict_build(*work, s->photon_settings);
                 t.seconds = c.seconds;
                 t.peak_bytes = c.peak_bytes;
             }

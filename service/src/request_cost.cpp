@@ -2,6 +2,7 @@
 #include "api_error.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -23,7 +24,27 @@ std::string secs(double s) {
     return buf;
 }
 
+std::atomic<double> g_cost_scale{1.0};
+
 } // namespace
+
+void set_cost_scale(double scale) { g_cost_scale = scale > 0.0 ? scale : 1.0; }
+double cost_scale() { return g_cost_scale; }
+
+pm::BuildCost predict_build(const pm::WorkProfile& work, const pm::PhotonSettings& photons,
+                            pm::ThreadSettings threads) {
+    pm::BuildCost c = pm::estimate_build(work, photons, threads);
+    c.seconds *= cost_scale();
+    return c;
+}
+
+pm::FrameCost predict_frame_model(const pm::WorkProfile& work, const pm::PhotonSettings& photons,
+                                  const pm::RenderSettings& render) {
+    pm::FrameCost c = pm::estimate_frame(work, photons, render);
+    c.seconds *= cost_scale();
+    c.cold_seconds *= cost_scale();
+    return c;
+}
 
 nlohmann::json work_json(const pm::WorkProfile& w) {
     return {{"triangles", w.triangles},
@@ -55,7 +76,11 @@ std::optional<pm::WorkProfile> stored_work(const StoredScene& stored) {
 
 CostBudgets cost_budgets(const ServiceConfig& config) {
     CostBudgets b;
-    b.max_build_bytes = config.limits.max_build_bytes > 0 ? config.limits.max_build_bytes : config.cache_bytes;
+    // The cache budget, but never under 256 MiB: a cache budget set tiny (to
+    // evict at once) still lets small scenes build; one scene may pass the
+    // budget until the next is built (map_cache.hpp).
+    b.max_build_bytes = config.limits.max_build_bytes > 0 ? config.limits.max_build_bytes
+                                                          : std::max(config.cache_bytes, std::size_t(256) << 20);
     b.max_build_seconds =
         config.limits.max_build_seconds > 0.0 ? config.limits.max_build_seconds : 5.0 * config.request_timeout;
     b.max_frame_seconds =
@@ -85,7 +110,8 @@ void admit_build(const CostBudgets& budgets, const pm::BuildCost& predicted) {
 void admit_frame(const CostBudgets& budgets, const pm::FrameCost& predicted, const pm::RenderSettings& render) {
     if (predicted.seconds <= budgets.max_frame_seconds) return;
     std::ostringstream what;
-    what << render.width << "x" << render.height << " at spp " << render.spp << "..." << render.max_spp;
+    what << render.width << "x" << render.height << " at spp " << render.spp;
+    if (render.max_spp > render.spp) what << " (up to " << render.max_spp << " where refined)";
     throw ApiError(413, "too_costly",
                    "the frame (" + what.str() + ") is predicted to take " + secs(predicted.seconds) +
                        ", over the limit of " + secs(budgets.max_frame_seconds) +
@@ -126,7 +152,7 @@ nlohmann::json frame_cost_json(const pm::FrameCost& c, bool calibrated) {
 CostCalibration::Prediction CostCalibration::frame(const std::string& id, const pm::WorkProfile& work,
                                                    const pm::PhotonSettings& photons,
                                                    const pm::RenderSettings& render) const {
-    Prediction p{pm::estimate_frame(work, photons, render), false};
+    Prediction p{predict_frame_model(work, photons, render), false};
     std::lock_guard lock(m_mutex);
     const auto it = m_scenes.find(id);
     if (it == m_scenes.end() || it->second.frames == 0) return p;

@@ -20,6 +20,16 @@
 
 namespace pmd {
 
+// The model's predictions as the service uses them: seconds times the
+// --cost-scale factor (1 on the machine the model was fit on; an operator
+// sets it for faster or slower machines, tests to force an overrun).
+void set_cost_scale(double scale);
+double cost_scale();
+pm::BuildCost predict_build(const pm::WorkProfile& work, const pm::PhotonSettings& photons,
+                            pm::ThreadSettings threads = {});
+pm::FrameCost predict_frame_model(const pm::WorkProfile& work, const pm::PhotonSettings& photons,
+                                  const pm::RenderSettings& render);
+
 nlohmann::json work_json(const pm::WorkProfile& work);
 // The profile stored with the scene; nullopt for scenes stored before profiles were kept.
 std::optional<pm::WorkProfile> stored_work(const StoredScene& stored);

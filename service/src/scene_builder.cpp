@@ -155,7 +155,7 @@ BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::Thread
         const PhaseWeights weights(*scene, stored->photon_settings, loading);
         const std::optional<pm::WorkProfile> work = stored_work(*stored);
         const pm::WorkProfile profile = work ? *work : pm::profile_work(*scene, stored->photon_settings);
-        BuildGuard guard(pm::estimate_build(profile, stored->photon_settings, threads), ctx);
+        BuildGuard guard(predict_build(profile, stored->photon_settings, threads), ctx);
         pm::BuildOptions options;
         options.cancel = guard.token();
         options.threads = threads;

@@ -119,7 +119,7 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
     // upload) and, once a build finished, what it actually cost.
     nlohmann::json cost = nlohmann::json::object();
     if (const std::optional<pm::WorkProfile> work = stored_work(stored))
-        cost["predicted"] = build_cost_json(pm::estimate_build(*work, stored.photon_settings));
+        cost["predicted"] = build_cost_json(predict_build(*work, stored.photon_settings));
     if (record)
         cost["actual"] = {{"build_seconds", record->seconds},
                           {"build_bytes", record->peak_bytes},

@@ -72,10 +72,13 @@ std::string usage_text() {
   --max-json-depth N       deepest JSON nesting of an upload or path (default 128; deeper: 422/400)
   --max-json-values N      most JSON values of an upload or path (default 1000000; more: 422/400)
   --max-waiting-frames N   frames waiting for a build at once; more answer 503 at once (default 32)
-  --max-build-bytes N      largest predicted peak of a photon map build (default: --cache-bytes; more: 413)
+  --max-build-bytes N      largest predicted peak of a photon map build (default: --cache-bytes, at
+                           least 256M; more: 413)
   --max-build-seconds S    longest predicted build (default 5 x --request-timeout; more: 413); a build
                            that overruns its prediction past the model's bound is stopped
   --max-frame-seconds S    longest predicted frame (default: --request-timeout; more: 413)
+  --cost-scale F           factor on the cost model's predicted seconds, for a machine faster (< 1) or
+                           slower (> 1) than the one it was fit on (default 1)
   --request-timeout S      socket read/write timeout and longest wait for a render (default 120)
   --keep-alive-timeout S   idle keep-alive connections are closed after S seconds (default 5)
   --no-build-on-upload     store uploads without building; the first GET of the scene or a frame builds
@@ -122,6 +125,10 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--max-build-seconds", [&](auto& f, auto& v) { c.limits.max_build_seconds = parse_seconds(f, v); }},
         {"--max-frame-seconds", [&](auto& f, auto& v) { c.limits.max_frame_seconds = parse_seconds(f, v); }},
         {"--quota-work-seconds", [&](auto& f, auto& v) { c.quotas.work_seconds_per_minute = parse_seconds(f, v); }},
+        {"--cost-scale", [&](auto& f, auto& v) {
+             c.cost_scale = parse_seconds(f, v);
+             if (!(c.cost_scale > 0.0)) throw UsageError(f + ": must be > 0");
+         }},
         {"--request-timeout", [&](auto& f, auto& v) { c.request_timeout = parse_seconds(f, v); }},
         {"--drain-seconds", [&](auto& f, auto& v) { c.drain_seconds = parse_seconds(f, v); }},
         {"--keep-alive-timeout", [&](auto& f, auto& v) { c.keep_alive_timeout = int(parse_int(f, v, 1, 3600)); }},

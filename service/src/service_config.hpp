@@ -37,6 +37,7 @@ struct ServiceConfig {
     // or rendering finish, and the process exits when idle or after this
     // many seconds, whichever comes first (0: cancel at once, as on SIGINT).
     double drain_seconds = 0.0;
+    double cost_scale = 1.0;                       // --cost-scale: factor on predicted seconds (request_cost.hpp)
     Limits limits;
 };
 

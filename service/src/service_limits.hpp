@@ -24,7 +24,7 @@ struct Limits {
     pm::JsonLimits json{128, 1'000'000};
     int max_waiting_frames = 32;                           // --max-waiting-frames: frames waiting for a build at once
     // Budgets on the predicted cost of work (request_cost.hpp); 0 derives
-    // them: the cache budget, 5x and 1x the request timeout.
+    // them: the cache budget (at least 256 MiB), 5x and 1x the request timeout.
     std::size_t max_build_bytes = 0;                       // --max-build-bytes: predicted build peak
     double max_build_seconds = 0.0;                        // --max-build-seconds: predicted build time
     double max_frame_seconds = 0.0;                        // --max-frame-seconds: predicted frame time

@@ -42,7 +42,9 @@ def test_full_queue_answers_429_with_retry_after(start_server, cornell_bytes):
 
 
 def test_render_past_the_request_timeout_is_cancelled(start_server, cornell_bytes):
-    srv = start_server("--request-timeout", "1")
+    # Admission would refuse this frame by its predicted cost (--max-frame-seconds
+    # defaults to the timeout): let it in, as a frame the model underestimates.
+    srv = start_server("--request-timeout", "1", "--max-frame-seconds", "1000")
     sid = ready_scene(srv, cornell_bytes)
     t0 = time.monotonic()
     r = srv.get(f"/v1/scenes/{sid}/frame", params={"width": 512, "height": 512, "spp": 64})

@@ -105,7 +105,7 @@ FramePrediction predict_frame(ServiceContext& ctx, const StoredScene& stored, co
         rs.width = query.region->width();
         rs.height = query.region->height();
     }
-    const pm::FrameCost model = pm::estimate_frame(*work, stored.photon_settings, rs);
+    const pm::FrameCost model = predict_frame_model(*work, stored.photon_settings, rs);
     const CostCalibration::Prediction cal = ctx.costs.frame(stored.id, *work, stored.photon_settings, rs);
     p.known = true;
     p.model_seconds = model.seconds;
@@ -249,7 +249,7 @@ HttpResponse estimate_frame(ServiceContext& ctx, const HttpRequest& req) {
     if (!work)
         throw ApiError(409, "conflict", "scene " + stored.id + " was stored without a work profile; upload it again");
     const FramePrediction frame = predict_frame(ctx, stored, query);
-    const pm::BuildCost build = pm::estimate_build(*work, stored.photon_settings);
+    const pm::BuildCost build = predict_build(*work, stored.photon_settings);
     const std::optional<CacheEntryInfo> entry = ctx.cache.info(stored.id);
     const pm::CostBounds bounds = pm::cost_bounds();
     nlohmann::json j = {{"build_seconds", build.seconds},

@@ -89,7 +89,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         // What the build will cost, from a pilot trace: refused (413) before
         // anything is stored when it cannot fit the budgets.
         const pm::WorkProfile work = pm::profile_work(*scene, settings);
-        const pm::BuildCost predicted = pm::estimate_build(work, settings);
+        const pm::BuildCost predicted = predict_build(work, settings);
         admit_build(cost_budgets(ctx.config), predicted);
         if (queues_build) ctx.tenants.take_work(req.tenant, predicted.seconds);
         StoredScene stored;
@@ -110,7 +110,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         if (ctx.config.build_on_upload) ctx.cache.ensure(id, created ? scene : nullptr, req.tenant);
     } else {
         if (const std::optional<pm::WorkProfile> work = stored_work(*known)) {
-            const pm::BuildCost predicted = pm::estimate_build(*work, settings);
+            const pm::BuildCost predicted = predict_build(*work, settings);
             admit_build(cost_budgets(ctx.config), predicted);
             if (queues_build) ctx.tenants.take_work(req.tenant, predicted.seconds);
         }
