@@ -248,15 +248,19 @@ int main(int argc, char** argv) {
             pm::RenderSettings rs;
             pm::apply_quality(q, ps, rs);
             const pm::WorkProfile work = pm::profile_work(*scene, ps);
-            auto maps = pm::PhotonMaps::build(*scene, ps);
             for (double size : sizes) {
+                // Fresh maps per size: the cold frame fills empty record caches.
+                auto maps = pm::PhotonMaps::build(*scene, ps);
                 rs.width = rs.height = int(size);
                 const pm::FrameCost predicted = pm::estimate_frame(work, ps, rs);
+                // As photonmapd renders a PNG frame: no photons view.
+                pm::RenderOptions ro;
+                ro.photons_view = false;
                 auto t0 = Clock::now();
-                const pm::Frame cold = pm::render(*scene, *maps, scene->camera(0), rs);
+                const pm::Frame cold = pm::render(*scene, *maps, scene->camera(0), rs, ro);
                 const double cold_s = since(t0);
                 t0 = Clock::now();
-                const pm::Frame cached = pm::render(*scene, *maps, scene->camera(0), rs);
+                const pm::Frame cached = pm::render(*scene, *maps, scene->camera(0), rs, ro);
                 const double cached_s = since(t0);
                 json r = {{"scene", sa.path},
                           {"quality", q},
@@ -279,11 +283,11 @@ int main(int argc, char** argv) {
                     if (decompose) {
                         pm::RenderSettings rs2 = rs;
                         rs2.seed = rs.seed + 1000;
-                        const pm::Frame other_samples = pm::render(*scene, *maps, scene->camera(0), rs2);
+                        const pm::Frame other_samples = pm::render(*scene, *maps, scene->camera(0), rs2, ro);
                         pm::PhotonSettings ps2 = ps;
                         ps2.seed = ps.seed + 1000;
                         auto maps2 = pm::PhotonMaps::build(*scene, ps2);
-                        const pm::Frame other_maps = pm::render(*scene, *maps2, scene->camera(0), rs);
+                        const pm::Frame other_maps = pm::render(*scene, *maps2, scene->camera(0), rs, ro);
                         const pm::Image& c = cached.layer(pm::Layer::combined);
                         r["noise_between_seeds"] = pm::rmse(c, other_samples.layer(pm::Layer::combined)) / std::sqrt(2.0);
                         r["maps_between_seeds"] = pm::rmse(c, other_maps.layer(pm::Layer::combined)) / std::sqrt(2.0);

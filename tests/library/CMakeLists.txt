@@ -4,6 +4,7 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 add_executable(library_tests
   test_analytic_plane.cpp
   test_cornell_reference.cpp
+  test_cost_model.cpp
   test_determinism.cpp
   test_effects.cpp
   test_gltf_bsdf.cpp
@@ -13,6 +14,7 @@ add_executable(library_tests
   test_glossy_mis.cpp
   test_json_scan.cpp
   test_energy.cpp
+  test_frame_error.cpp
   test_environment_light.cpp
   test_environment_sampling.cpp
   test_kd_tree.cpp
