@@ -30,6 +30,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <malloc.h>
 #include <unistd.h>
 #include <vector>
 
@@ -119,6 +120,9 @@ json profile_json(const pm::WorkProfile& w) {
             {"caustic_map", w.caustic_map},
             {"global_stored_per_emitted", w.global_stored_per_emitted},
             {"caustic_stored_per_emitted", w.caustic_stored_per_emitted},
+            {"camera_glossy", w.camera_glossy},
+            {"camera_specular", w.camera_specular},
+            {"camera_miss", w.camera_miss},
             {"pilot_seconds", w.pilot_seconds}};
 }
 
@@ -135,6 +139,9 @@ double net_of_residual(double measured, double residual) {
 json build_run(const pm::Scene& scene, const pm::PhotonSettings& ps) {
     const pm::WorkProfile work = pm::profile_work(scene, ps);
     const pm::BuildCost predicted = pm::estimate_build(work, ps);
+    // Freed memory of earlier builds goes back to the system first, so that
+    // the resident growth is this build's own.
+    malloc_trim(0);
     PeakSampler sampler;
     const auto t0 = Clock::now();
     auto maps = pm::PhotonMaps::build(scene, ps);

@@ -61,9 +61,9 @@ def build_features(run, lam):
             FIT_THREADS / 2.0 * sg / stride], sg, sc
 
 
-def fit_builds(builds):
+def fit_builds(builds, lam):
     best = None
-    for lam in np.linspace(0.0, 0.6, 31):
+    for lam in [lam]:
         rows, y = [], []
         for r in builds:
             f, _, _ = build_features(r, lam)
@@ -105,6 +105,12 @@ def predict_build(c, run):
 
 
 PRESETS = {"preview": (1, 5, 2), "default": (1, 17, 4), "final": (4, 40, 8)}  # spp, max_spp, gather rays
+ADAPTIVE_ERROR = {"preview": 0.04, "default": 0.02, "final": 0.01}
+
+
+def refined_share(c, quality):
+    """The share of pixels the adaptive pass refines, as a power of its threshold."""
+    return min(1.0, c["kRefinedShare"] * (0.02 / ADAPTIVE_ERROR[quality]) ** c["kRefinedExponent"])
 PHOTONS = {"preview": 50_000, "default": 200_000, "final": 500_000}
 
 
@@ -113,48 +119,76 @@ def frame_inputs(run):
     return spp, max_spp, run["width"] * run["height"]
 
 
-def fit_frames(frames, lam):
-    shares = []
+def frame_samples(run, share):
+    spp, max_spp, px = frame_inputs(run)
+    return px * (spp + share(run["quality"]) * max(0, max_spp - spp))
+
+
+def frame_features(run, share, lam):
+    p = run["profile"]
+    _, _, gs = PRESETS[run["quality"]]
+    d = depth(p["triangles"], lam)
+    n = FIT_THREADS / 2.0 * frame_samples(run, share) * d
+    glossy_samples = 4.0  # RenderSettings default; the presets leave it
+    seen = max(0.0, 1.0 - p.get("camera_miss", 0.0))
+    return [1.0, n * seen, n * p.get("camera_glossy", 0.0) * glossy_samples / 4.0,
+            n * p.get("camera_specular", 0.0), n * seen * max(0, p["lights"] - 1)]
+
+
+def fit_frames(frames):
+    xs, ys = [], []
     for r in frames:
         spp, max_spp, _ = frame_inputs(r)
         if max_spp > spp:
-            shares.append((r["cached"]["mean_spp"] - spp) / (max_spp - spp))
-    share = float(np.median(shares)) if shares else 0.1
-    rows, y, cold_rows, cold_y = [], [], [], []
+            sh = (r["cached"]["mean_spp"] - spp) / (max_spp - spp)
+            if sh > 0:
+                xs.append(math.log(0.02 / ADAPTIVE_ERROR[r["quality"]]))
+                ys.append(math.log(sh))
+    slope, intercept = np.polyfit(xs, ys, 1)
+    refine = {"kRefinedShare": float(math.exp(intercept)), "kRefinedExponent": float(slope)}
+    share = lambda q: refined_share(refine, q)
+    best = None
+    for lam in np.linspace(0.0, 0.3, 31):
+        rows = [[v / r["cached"]["seconds"] for v in frame_features(r, share, lam)] for r in frames]
+        x = nnls(rows, [1.0] * len(rows))
+        err = sum(math.log(max(1e-9, float(np.dot(frame_features(r, share, lam), x))) / r["cached"]["seconds"]) ** 2
+                  for r in frames)
+        if best is None or err < best[0]:
+            best = (err, lam, x)
+    _, lam, x = best
+    cold_rows, cold_y = [], []
     for r in frames:
-        spp, max_spp, px = frame_inputs(r)
         d = depth(r["profile"]["triangles"], lam)
-        samples = px * (spp + share * max(0, max_spp - spp))
-        w = 1.0 / r["cached"]["seconds"]
-        rows.append([w, FIT_THREADS / 2.0 * samples * d * w])
-        y.append(1.0)
         sg = PHOTONS[r["quality"]] * r["profile"]["global_stored_per_emitted"]
         cold_rows.append([d * sg / max(1e-9, r["cold"]["seconds"])])
         cold_y.append(max(0.0, r["cold"]["seconds"] - r["cached"]["seconds"]) / r["cold"]["seconds"])
-    x = nnls(rows, y)
     fill = nnls(cold_rows, cold_y)[0]
     # RMSE against the converged image (net of the reference's residual): noise / spp_eff + the maps' share.
-    rrows, ry = [], []
+    rrows = []
     for r in frames:
         if "rmse_net" not in r:
             continue
         spp, max_spp, _ = frame_inputs(r)
-        s = spp + share * max(0, max_spp - spp)
+        s = spp + share(r["quality"]) * max(0, max_spp - spp)
         w = 1.0 / r["rmse_net"] ** 2
         rrows.append([w / s, w])
-        ry.append(1.0)
-    rm = nnls(rrows, ry) if rrows else [5e-4, 2e-4]
-    return {"kRefinedShare": share, "kFrameFixed": x[0], "kSampleSeconds": x[1], "kRecordFill": fill,
+    rm = nnls(rrows, [1.0] * len(rrows)) if rrows else [5e-4, 2e-4]
+    s0 = max(x[1], 1e-12)
+    return {"kRayLogTriangles": lam, **refine, "kFrameFixed": x[0], "kSampleSeconds": s0,
+            "kSampleGloss": x[2] / s0, "kSampleSpecular": x[3] / s0, "kSampleLight": x[4] / s0, "kRecordFill": fill,
             "kRmseNoise": rm[0], "kRmseMaps": rm[1]}
 
 
 def predict_frame(c, run):
-    spp, max_spp, px = frame_inputs(run)
+    f = frame_features(run, lambda q: refined_share(c, q), c["kRayLogTriangles"])
+    s0 = c["kSampleSeconds"]
+    seconds = float(np.dot(f, [c["kFrameFixed"], s0, s0 * c["kSampleGloss"], s0 * c["kSampleSpecular"],
+                               s0 * c["kSampleLight"]]))
+    spp, max_spp, _ = frame_inputs(run)
     d = depth(run["profile"]["triangles"], c["kRayLogTriangles"])
-    s = spp + c["kRefinedShare"] * max(0, max_spp - spp)
-    seconds = c["kFrameFixed"] + px * s * c["kSampleSeconds"] * d
     sg = PHOTONS[run["quality"]] * run["profile"]["global_stored_per_emitted"]
     cold = seconds + c["kRecordFill"] * d * sg
+    s = spp + refined_share(c, run["quality"]) * max(0, max_spp - spp)
     rmse = math.sqrt(c["kRmseNoise"] / s + c["kRmseMaps"])
     return seconds, cold, rmse
 
@@ -175,8 +209,8 @@ def write_header(path, c, sources):
              "namespace pm::detail::fit {",
              f"constexpr double kFitThreads = {FIT_THREADS:g};"]
     for k in ["kRayLogTriangles", "kTraceEmitted", "kTraceStored", "kTreeNLogN", "kIrradianceQuery", "kBuildFixed",
-              "kMapBytesFixed", "kMapBytesGlobal", "kMapBytesCaustic", "kPeakBytesPerTraced", "kRefinedShare",
-              "kSampleSeconds", "kSampleGloss", "kFrameFixed", "kRecordFill", "kRmseNoise", "kRmseMaps",
+              "kMapBytesFixed", "kMapBytesGlobal", "kMapBytesCaustic", "kPeakBytesPerTraced", "kRefinedShare", "kRefinedExponent",
+              "kSampleSeconds", "kSampleGloss", "kSampleSpecular", "kSampleLight", "kFrameFixed", "kRecordFill", "kRmseNoise", "kRmseMaps",
               "kBoundBuildSeconds", "kBoundBuildBytes", "kBoundFrameSeconds", "kBoundRmse"]:
         lines.append(f"constexpr double {k} = {c[k]:.6g};")
     lines.append("} // namespace pm::detail::fit")
@@ -258,9 +292,8 @@ def main():
         builds += d["builds"]
         frames += d["frames"]
         loads += [d.get("load_start", 0.0), d.get("load_end", 0.0)]
-    c = fit_builds(builds)
-    c.update(fit_frames(frames, c["kRayLogTriangles"]))
-    c["kSampleGloss"] = 0.0
+    c = fit_frames(frames)
+    c.update(fit_builds(builds, c["kRayLogTriangles"]))
     report = {"sources": [Path(g).name for g in args.grids], "load": [min(loads), max(loads)], "constants": c,
               "builds": [], "frames": []}
     bs, bb, mb, fs, fc, fr = [], [], [], [], [], []
@@ -301,7 +334,23 @@ def main():
     report["median_ratio"] = {"build_seconds": median_ratio(bs), "build_peak_bytes": median_ratio(bb),
                               "map_bytes": median_ratio(mb), "frame_seconds": median_ratio(fs),
                               "cold_frame_seconds": median_ratio(fc), "rmse": median_ratio(fr)}
-    print(json.dumps({"constants": c, "bounds": report["bounds"], "median_ratio": report["median_ratio"]}, indent=1))
+    # Calibrated as photonmapd does it: a scene's later frames scaled by what
+    # its first frame measured against the model (here: each scene and
+    # quality's smallest frame calibrates its larger ones).
+    calibrated = []
+    groups = {}
+    for row in report["frames"]:
+        groups.setdefault((row["scene"], row["quality"]), []).append(row)
+    for rows in groups.values():
+        rows.sort(key=lambda r: r["pixels"])
+        if len(rows) < 2:
+            continue
+        k = rows[0]["cached_seconds"] / rows[0]["fit_seconds"]
+        calibrated += [(r["fit_seconds"] * k, r["cached_seconds"]) for r in rows[1:]]
+    report["calibrated_frame_bound"] = bound(calibrated)
+    report["calibrated_frame_median_ratio"] = median_ratio(calibrated)
+    print(json.dumps({"constants": c, "bounds": report["bounds"], "median_ratio": report["median_ratio"],
+                      "calibrated_frame_bound": report["calibrated_frame_bound"]}, indent=1))
     if args.header:
         write_header(args.header, c, report["sources"])
     if args.report:

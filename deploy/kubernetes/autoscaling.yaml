@@ -1,7 +1,9 @@
-# Scale photonmapd on render-queue depth: the per-pod gauge
-# photonmap_render_queue_waiting from /metrics, exposed to the HPA as a
-# custom Pods metric by prometheus-adapter (rule: seriesQuery
-# 'photonmap_render_queue_waiting{namespace!="",pod!=""}', metricsQuery
+# Scale photonmapd on the work queued, not on queue length (one queued
+# frame can cost 10 000x another): the per-pod gauge
+# photonmap_queued_work_seconds from /metrics, the cost model's predicted
+# seconds of the builds and frames queued and running, exposed to the HPA as
+# a custom Pods metric by prometheus-adapter (rule: seriesQuery
+# 'photonmap_queued_work_seconds{namespace!="",pod!=""}', metricsQuery
 # 'avg_over_time(<<.Series>>{<<.LabelMatchers>>}[1m])'). Without an adapter
 # the HPA reports the metric missing and keeps the replica count.
 # maxReplicas matches the router's eight server slots.
@@ -20,12 +22,13 @@ spec:
     - type: Pods
       pods:
         metric:
-          name: photonmap_render_queue_waiting
+          name: photonmap_queued_work_seconds
         target:
           type: AverageValue
-          # Two frames waiting per replica: at ~0.4 frames/s per 2-core
-          # replica at 128² that is ~5 s of queue (docs/scale-out.md).
-          averageValue: "2"
+          # 30 predicted seconds of work per replica: a 2-core replica
+          # drains it in about 30 s, and fair queuing keeps a light
+          # tenant's wait near one frame slice meanwhile (docs/scale-out.md).
+          averageValue: "30"
   behavior:
     scaleUp:
       stabilizationWindowSeconds: 30

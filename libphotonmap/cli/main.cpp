@@ -137,7 +137,7 @@ int run_render(const pm::cli::RenderCommand& cmd) {
     const auto scene = pm::Scene::load(cmd.scene, cmd.load);
     phases.push_back({"scene load + BVH", seconds_since(t0)});
     const pm::Camera camera = pick_camera(*scene, cmd);
-    if (!cmd.quiet) {
+    if (!cmd.quiet && !cmd.estimate_only) {
         pm::cli::print_scene(*scene);
         pm::cli::print_effects(scene->effects());
     }

@@ -99,7 +99,8 @@ const char* to_string(BuildError e) {
 MapCache::MapCache(Options options, BuildFunction build, Metrics& metrics)
     : m_options(options), m_build(std::move(build)), m_metrics(metrics) {
     const int n = options.build_threads < 1 ? 1 : options.build_threads;
-    for (int i = 0; i < n; ++i) m_threads.emplace_back([this] { build_loop(); });
+    for (int i = 0; i < n; ++i) m_threads.emplace_back([this] { build_loop(false); });
+    if (options.express_seconds > 0.0 && options.predict) m_threads.emplace_back([this] { build_loop(true); });
 }
 
 MapCache::~MapCache() { shutdown(); }
@@ -117,7 +118,7 @@ MapCache::EntryPtr MapCache::create_locked(const std::string& id, std::shared_pt
     e->lru = m_lru.insert(m_lru.end(), id);
     m_entries[id] = e;
     m_pending.push_back(e);
-    m_cv.notify_one();
+    m_cv.notify_all(); // the express thread may not take it: wake them all
     return e;
 }
 
@@ -253,7 +254,7 @@ std::size_t MapCache::entries() const {
     return m_entries.size();
 }
 
-MapCache::EntryPtr MapCache::next_pending_locked() {
+MapCache::EntryPtr MapCache::next_pending_locked(bool express) {
     // The smallest virtual start first; among builds that do not fit, wait
     // while others run (they free memory), and start the first anyway when
     // none runs: its own guard then refuses it with the figures.
@@ -261,6 +262,7 @@ MapCache::EntryPtr MapCache::next_pending_locked() {
     const std::size_t free = m_options.free_memory ? m_options.free_memory() : 0;
     const std::size_t room = free > m_running_peak ? free - m_running_peak : 0;
     for (auto it = m_pending.begin(); it != m_pending.end(); ++it) {
+        if (express && (*it)->ticket.seconds > m_options.express_seconds) continue;
         const bool fits = free == 0 || (*it)->ticket.peak_bytes <= room || (*it)->cancel.is_cancelled();
         if (!fits && m_building > 0) continue;
         if (best == m_pending.end() || (*it)->tag < (*best)->tag) best = it;
@@ -289,7 +291,7 @@ std::size_t MapCache::builds_in_progress() const {
     return m_building;
 }
 
-void MapCache::build_loop() {
+void MapCache::build_loop(bool express) {
     for (;;) {
         EntryPtr e;
         {
@@ -297,7 +299,9 @@ void MapCache::build_loop() {
             for (;;) {
                 m_cv.wait(lock, [&] { return m_stopping || !m_pending.empty(); });
                 if (m_pending.empty()) return; // stopping and drained
-                e = next_pending_locked();
+                // The express thread waits for a small build, the others take any.
+                if (express && m_stopping) return;
+                e = next_pending_locked(express);
                 if (e) break;
                 // Nothing fits in memory beside the builds running: look again
                 // when one ends (notified) or memory frees.

@@ -129,6 +129,10 @@ public:
     struct Options {
         std::size_t budget_bytes = std::size_t(2) << 30;
         int build_threads = 1;
+        // One more build thread takes only builds predicted under this many
+        // seconds, so a small scene never waits behind long builds (0, or no
+        // `predict`: none).
+        double express_seconds = 2.0;
         Predict predict;                            // unset: every build costs 1 s and no memory
         std::function<std::size_t()> free_memory;   // unset: MemAvailable
     };
@@ -177,11 +181,12 @@ private:
 
     EntryPtr create_locked(const std::string& id, std::shared_ptr<const pm::Scene> preloaded,
                            const std::string& tenant);
-    EntryPtr next_pending_locked(); // nullptr: none fits in memory yet
+    // nullptr: none fits in memory yet (or, for the express thread, none is small).
+    EntryPtr next_pending_locked(bool express);
     void touch_locked(Entry& e);
     void remove_locked(const std::string& id);
     std::size_t evict_locked(const Entry* keep); // entries evicted
-    void build_loop();
+    void build_loop(bool express);
     void run_build(const EntryPtr& e);
 
     Options m_options;

@@ -53,7 +53,10 @@ nlohmann::json work_json(const pm::WorkProfile& w) {
             {"caustic_map", w.caustic_map},
             {"global_stored_per_emitted", w.global_stored_per_emitted},
             {"caustic_stored_per_emitted", w.caustic_stored_per_emitted},
-            {"pilot_photons", w.pilot_photons}};
+            {"pilot_photons", w.pilot_photons},
+            {"camera_glossy", w.camera_glossy},
+            {"camera_specular", w.camera_specular},
+            {"camera_miss", w.camera_miss}};
 }
 
 std::optional<pm::WorkProfile> stored_work(const StoredScene& stored) {
@@ -68,6 +71,9 @@ std::optional<pm::WorkProfile> stored_work(const StoredScene& stored) {
         w.global_stored_per_emitted = it->at("global_stored_per_emitted").get<double>();
         w.caustic_stored_per_emitted = it->at("caustic_stored_per_emitted").get<double>();
         w.pilot_photons = it->value("pilot_photons", std::uint64_t(0));
+        w.camera_glossy = it->value("camera_glossy", 0.0);
+        w.camera_specular = it->value("camera_specular", 0.0);
+        w.camera_miss = it->value("camera_miss", 0.0);
         return w;
     } catch (const nlohmann::json::exception&) {
         return std::nullopt;

@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_executable(accuracy_tests
   test_diffuse_furnace.cpp
+  test_frame_error_honesty.cpp
   test_glossy_highlight.cpp
   test_media.cpp
   test_mixed_furnace.cpp

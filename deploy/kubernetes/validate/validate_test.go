@@ -217,10 +217,10 @@ func TestAutoscalerAndDisruptionBudget(t *testing.T) {
 	}
 	found := false
 	for _, m := range hpa.Spec.Metrics {
-		found = found || (m.Pods != nil && m.Pods.Metric.Name == "photonmap_render_queue_waiting")
+		found = found || (m.Pods != nil && m.Pods.Metric.Name == "photonmap_queued_work_seconds")
 	}
 	if !found {
-		t.Error("HPA does not scale on photonmap_render_queue_waiting")
+		t.Error("HPA does not scale on photonmap_queued_work_seconds (predicted work, not queue length)")
 	}
 	pdb := find[policyv1.PodDisruptionBudget](docs, "photonmapd")
 	if pdb == nil || pdb.Spec.Selector == nil || pdb.Spec.Selector.MatchLabels["app.kubernetes.io/name"] != "photonmapd" {

@@ -23,6 +23,12 @@ struct WorkProfile {
     double global_stored_per_emitted = 0.0;  // photons stored per photon emitted, from the pilot
     double caustic_stored_per_emitted = 0.0;
     std::uint64_t pilot_photons = 0;         // photons the pilot traced for each map
+    // Of a 64x64 grid of rays from the scene's camera 0: the share that
+    // first hits a glossy surface (its glossy samples), a mirror or
+    // dielectric (its specular chains), and nothing at all.
+    double camera_glossy = 0.0;
+    double camera_specular = 0.0;
+    double camera_miss = 0.0;
     double pilot_seconds = 0.0;              // what the pilot took (not part of the model)
 };
 

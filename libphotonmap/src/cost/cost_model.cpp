@@ -68,10 +68,21 @@ FrameCost estimate_frame(const WorkProfile& work, const PhotonSettings& photons,
     FrameCost fc;
     const double spp = std::max(1, render.spp);
     const double extra = std::max(0, render.max_spp - render.spp);
-    fc.samples_per_pixel = spp + f::kRefinedShare * extra;
+    // The adaptive pass refines more pixels the lower its threshold: a power
+    // law fit over the presets' thresholds.
+    const double threshold = std::max(1e-6, render.adaptive_error);
+    const double refined = std::min(1.0, f::kRefinedShare * std::pow(0.02 / threshold, f::kRefinedExponent));
+    fc.samples_per_pixel = spp + refined * extra;
     const double pixels = double(render.width) * double(render.height);
     const double depth = ray_depth(work.triangles);
-    const double per_sample = f::kSampleSeconds * depth * (1.0 + f::kSampleGloss * double(render.glossy_samples - 4) / 4.0);
+    // What the camera sees first: glossy lobes take glossy_samples rays each,
+    // mirrors and glass a specular chain, every further light a shadow ray
+    // per hit; a ray to the sky costs nothing.
+    const double seen = std::max(0.0, 1.0 - work.camera_miss);
+    const double lights = double(work.lights > 0 ? work.lights - 1 : 0);
+    const double per_sample = f::kSampleSeconds * depth *
+                              (seen + f::kSampleGloss * work.camera_glossy * double(render.glossy_samples) / 4.0 +
+                               f::kSampleSpecular * work.camera_specular + f::kSampleLight * seen * lights);
     fc.seconds = f::kFrameFixed + thread_factor(threads) * pixels * fc.samples_per_pixel * per_sample;
     const double sg = work.global_map ? double(photons.global_photons) * work.global_stored_per_emitted : 0.0;
     fc.cold_seconds = fc.seconds + thread_factor(threads) * f::kRecordFill * depth * sg;

@@ -6,7 +6,9 @@
 #include <photonmap/cost.hpp>
 
 #include "../photons/photon_tracer.hpp"
+#include "../render/camera_rays.hpp"
 #include "../scene/scene_data.hpp"
+#include "../shading/surface.hpp"
 #include <photonmap/scene.hpp>
 
 #include <chrono>
@@ -17,6 +19,32 @@ namespace {
 
 bool map_called_for(Toggle toggle, const EffectDecision& effect) {
     return toggle == Toggle::on || (toggle == Toggle::automatic && effect.enabled);
+}
+
+// What the camera sees first decides much of a sample's cost: glossy lobes
+// take glossy_samples rays, mirrors and glass whole specular chains.
+void camera_pilot(const Scene& scene, WorkProfile& w) {
+    constexpr int kGrid = 64;
+    const detail::SceneData& sd = scene.data();
+    const detail::CameraRays rays(scene.camera(0), kGrid, kGrid);
+    int glossy = 0, specular = 0, miss = 0;
+    for (int y = 0; y < kGrid; ++y)
+        for (int x = 0; x < kGrid; ++x) {
+            const detail::Ray ray = rays.ray(float(x) + 0.5f, float(y) + 0.5f);
+            const detail::Hit hit = sd.bvh->intersect(ray);
+            if (!hit.valid()) {
+                ++miss;
+                continue;
+            }
+            const detail::Surface s = detail::make_surface(sd, ray, hit);
+            if (!s.material) continue;
+            if (s.material->is_glossy()) ++glossy;
+            else if (s.material->is_specular()) ++specular;
+        }
+    const double n = double(kGrid) * kGrid;
+    w.camera_glossy = glossy / n;
+    w.camera_specular = specular / n;
+    w.camera_miss = miss / n;
 }
 
 } // namespace
@@ -42,6 +70,7 @@ WorkProfile profile_work(const Scene& scene, const PhotonSettings& settings, std
     };
     if (w.global_map) w.global_stored_per_emitted = stored_fraction(detail::PhotonPass::global);
     if (w.caustic_map) w.caustic_stored_per_emitted = stored_fraction(detail::PhotonPass::caustic);
+    camera_pilot(scene, w);
     w.pilot_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return w;
 }
