@@ -116,6 +116,7 @@ std::vector<std::string> parse_names(const std::string& s) {
 json profile_json(const pm::WorkProfile& w) {
     return {{"triangles", w.triangles},
             {"lights", w.lights},
+            {"environment", w.environment},
             {"global_map", w.global_map},
             {"caustic_map", w.caustic_map},
             {"global_stored_per_emitted", w.global_stored_per_emitted},

@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 
 FIT_THREADS = 2.0
+# The BVH depth term is fit over [0, LAMBDA_MAX]; the triangle ladder alone puts it near 0.
+LAMBDA_MAX = float(__import__("os").environ.get("PM_FIT_LAMBDA_MAX", "0.3"))
 
 
 def n_log_n(n):
@@ -131,8 +133,9 @@ def frame_features(run, share, lam):
     n = FIT_THREADS / 2.0 * frame_samples(run, share) * d
     glossy_samples = 4.0  # RenderSettings default; the presets leave it
     seen = max(0.0, 1.0 - p.get("camera_miss", 0.0))
+    env = 1.0 if p.get("environment") else 0.0
     return [1.0, n * seen, n * p.get("camera_glossy", 0.0) * glossy_samples / 4.0,
-            n * p.get("camera_specular", 0.0), n * seen * max(0, p["lights"] - 1)]
+            n * p.get("camera_specular", 0.0), n * seen * max(0, p["lights"] - 1), n * env]
 
 
 def fit_frames(frames):
@@ -148,7 +151,7 @@ def fit_frames(frames):
     refine = {"kRefinedShare": float(math.exp(intercept)), "kRefinedExponent": float(slope)}
     share = lambda q: refined_share(refine, q)
     best = None
-    for lam in np.linspace(0.0, 0.3, 31):
+    for lam in np.linspace(0.0, LAMBDA_MAX, 31):
         rows = [[v / r["cached"]["seconds"] for v in frame_features(r, share, lam)] for r in frames]
         x = nnls(rows, [1.0] * len(rows))
         err = sum(math.log(max(1e-9, float(np.dot(frame_features(r, share, lam), x))) / r["cached"]["seconds"]) ** 2
@@ -175,7 +178,8 @@ def fit_frames(frames):
     rm = nnls(rrows, [1.0] * len(rrows)) if rrows else [5e-4, 2e-4]
     s0 = max(x[1], 1e-12)
     return {"kRayLogTriangles": lam, **refine, "kFrameFixed": x[0], "kSampleSeconds": s0,
-            "kSampleGloss": x[2] / s0, "kSampleSpecular": x[3] / s0, "kSampleLight": x[4] / s0, "kRecordFill": fill,
+            "kSampleGloss": x[2] / s0, "kSampleSpecular": x[3] / s0, "kSampleLight": x[4] / s0,
+            "kSampleEnvironment": x[5] / s0, "kRecordFill": fill,
             "kRmseNoise": rm[0], "kRmseMaps": rm[1]}
 
 
@@ -183,7 +187,7 @@ def predict_frame(c, run):
     f = frame_features(run, lambda q: refined_share(c, q), c["kRayLogTriangles"])
     s0 = c["kSampleSeconds"]
     seconds = float(np.dot(f, [c["kFrameFixed"], s0, s0 * c["kSampleGloss"], s0 * c["kSampleSpecular"],
-                               s0 * c["kSampleLight"]]))
+                               s0 * c["kSampleLight"], s0 * c["kSampleEnvironment"]]))
     spp, max_spp, _ = frame_inputs(run)
     d = depth(run["profile"]["triangles"], c["kRayLogTriangles"])
     sg = PHOTONS[run["quality"]] * run["profile"]["global_stored_per_emitted"]
@@ -210,7 +214,7 @@ def write_header(path, c, sources):
              f"constexpr double kFitThreads = {FIT_THREADS:g};"]
     for k in ["kRayLogTriangles", "kTraceEmitted", "kTraceStored", "kTreeNLogN", "kIrradianceQuery", "kBuildFixed",
               "kMapBytesFixed", "kMapBytesGlobal", "kMapBytesCaustic", "kPeakBytesPerTraced", "kRefinedShare", "kRefinedExponent",
-              "kSampleSeconds", "kSampleGloss", "kSampleSpecular", "kSampleLight", "kFrameFixed", "kRecordFill", "kRmseNoise", "kRmseMaps",
+              "kSampleSeconds", "kSampleGloss", "kSampleSpecular", "kSampleLight", "kSampleEnvironment", "kFrameFixed", "kRecordFill", "kRmseNoise", "kRmseMaps",
               "kBoundBuildSeconds", "kBoundBuildBytes", "kBoundFrameSeconds", "kBoundRmse"]:
         lines.append(f"constexpr double {k} = {c[k]:.6g};")
     lines.append("} // namespace pm::detail::fit")
@@ -253,7 +257,11 @@ def plot(report, out_dir):
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     for (scene, q) in sorted({(f["scene"], f["quality"]) for f in frames if f["triangles"] < 50_000}):
         rs = sorted((f for f in frames if f["scene"] == scene and f["quality"] == q), key=lambda f: f["pixels"])
-        if len(rs) < 2:
+        by_px = {}
+        for f in rs:
+            by_px.setdefault(f["pixels"], f)  # one run per size
+        rs = sorted(by_px.values(), key=lambda f: f["pixels"])
+        if len(rs) < 3:
             continue
         x = [f["pixels"] for f in rs]
         label = f"{Path(scene).stem} {q}"
@@ -262,15 +270,16 @@ def plot(report, out_dir):
         ax[0].loglog(x, [f["cold_seconds"] for f in rs], "^", mfc="none", color=line.get_color(), label=f"{label} cold")
         ax[0].loglog(x, [f["fit_cold_seconds"] for f in rs], ":", color=line.get_color())
     ax[0].set(xlabel="pixels", ylabel="frame seconds (2 threads)", title="Frame time against pixels")
-    tri = sorted((f for f in frames if f["quality"] == "default" and f["pixels"] == 256 * 256),
-                 key=lambda f: f["triangles"])
+    tri = sorted((f for f in frames if f["quality"] == "default" and f["pixels"] == 256 * 256
+                  and "cornell-sphere" in f["scene"]), key=lambda f: f["triangles"])
     if tri:
         x = [f["triangles"] for f in tri]
         ax[1].semilogx(x, [f["cached_seconds"] for f in tri], "o", label="cached measured")
         ax[1].semilogx(x, [f["fit_seconds"] for f in tri], "-", label="cached model")
         ax[1].semilogx(x, [f["cold_seconds"] for f in tri], "^", label="cold measured")
         ax[1].semilogx(x, [f["fit_cold_seconds"] for f in tri], ":", label="cold model")
-    ax[1].set(xlabel="triangles", ylabel="256^2 default frame seconds", title="Frame time against triangles")
+    ax[1].set(xlabel="triangles (Cornell box + a sphere of N)", ylabel="256^2 default frame seconds",
+              title="Frame time against triangles")
     for a in ax:
         a.grid(True, which="both", alpha=0.3)
         a.legend(fontsize=7)

@@ -49,6 +49,7 @@ pm::FrameCost predict_frame_model(const pm::WorkProfile& work, const pm::PhotonS
 nlohmann::json work_json(const pm::WorkProfile& w) {
     return {{"triangles", w.triangles},
             {"lights", w.lights},
+            {"environment", w.environment},
             {"global_map", w.global_map},
             {"caustic_map", w.caustic_map},
             {"global_stored_per_emitted", w.global_stored_per_emitted},
@@ -66,6 +67,7 @@ std::optional<pm::WorkProfile> stored_work(const StoredScene& stored) {
         pm::WorkProfile w;
         w.triangles = it->at("triangles").get<std::size_t>();
         w.lights = it->at("lights").get<std::size_t>();
+        w.environment = it->value("environment", false);
         w.global_map = it->at("global_map").get<bool>();
         w.caustic_map = it->at("caustic_map").get<bool>();
         w.global_stored_per_emitted = it->at("global_stored_per_emitted").get<double>();

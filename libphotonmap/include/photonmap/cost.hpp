@@ -18,6 +18,7 @@ class Scene;
 struct WorkProfile {
     std::size_t triangles = 0; // after instancing
     std::size_t lights = 0;
+    bool environment = false;  // an environment light (sampled at every hit, seen where rays escape)
     bool global_map = false;   // the maps a build with these settings makes
     bool caustic_map = false;
     double global_stored_per_emitted = 0.0;  // photons stored per photon emitted, from the pilot

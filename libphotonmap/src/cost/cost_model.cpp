@@ -77,12 +77,14 @@ FrameCost estimate_frame(const WorkProfile& work, const PhotonSettings& photons,
     const double depth = ray_depth(work.triangles);
     // What the camera sees first: glossy lobes take glossy_samples rays each,
     // mirrors and glass a specular chain, every further light a shadow ray
-    // per hit; a ray to the sky costs nothing.
+    // per hit, an environment its importance-sampled rays; a ray to the sky
+    // costs little more than the environment's lookup.
     const double seen = std::max(0.0, 1.0 - work.camera_miss);
     const double lights = double(work.lights > 0 ? work.lights - 1 : 0);
     const double per_sample = f::kSampleSeconds * depth *
                               (seen + f::kSampleGloss * work.camera_glossy * double(render.glossy_samples) / 4.0 +
-                               f::kSampleSpecular * work.camera_specular + f::kSampleLight * seen * lights);
+                               f::kSampleSpecular * work.camera_specular + f::kSampleLight * seen * lights +
+                               f::kSampleEnvironment * (work.environment ? 1.0 : 0.0));
     fc.seconds = f::kFrameFixed + thread_factor(threads) * pixels * fc.samples_per_pixel * per_sample;
     const double sg = work.global_map ? double(photons.global_photons) * work.global_stored_per_emitted : 0.0;
     fc.cold_seconds = fc.seconds + thread_factor(threads) * f::kRecordFill * depth * sg;

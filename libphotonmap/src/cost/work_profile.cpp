@@ -55,6 +55,7 @@ WorkProfile profile_work(const Scene& scene, const PhotonSettings& settings, std
     WorkProfile w;
     w.triangles = scene.triangle_count();
     w.lights = scene.lights().size();
+    w.environment = sd.effects.environment.enabled;
     const bool lit = sd.effects.light_reaches_scene.enabled;
     w.global_map = lit && settings.global_photons > 0 && map_called_for(settings.global_map, sd.effects.diffuse);
     w.caustic_map = lit && settings.caustic_photons > 0 && map_called_for(settings.caustics, sd.effects.caustics);
