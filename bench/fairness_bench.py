@@ -115,7 +115,8 @@ def main():
             sb = upload(url, body, {"quality": "preview", "seed": 9}, TOKEN_B)["id"]
             r = requests.get(f"{url}/v1/scenes/{sb}/frame", params={"width": 128, "height": 128, "wait": 600},
                              headers=auth(TOKEN_B), timeout=900)
-            r.raise_for_status()
+            if not r.ok:
+                raise RuntimeError(f"B's first frame: {r.status_code} {r.text}")
             out["b_first_frame_seconds"] = time.monotonic() - t0
             lat = []
             for i in range(args.b_frames):

@@ -59,7 +59,7 @@ struct FrameJob {
     // The whole frame's predicted seconds; it is rendered in bands of rows
     // predicted at about slice_seconds each, one render-queue slice per band.
     double predicted_seconds = 0.0;
-    double slice_seconds = 0.5;
+    double slice_seconds = 0.25;
 
     std::shared_ptr<pm::CancelToken> cancel = std::make_shared<pm::CancelToken>();
     std::chrono::steady_clock::time_point enqueued = std::chrono::steady_clock::now();

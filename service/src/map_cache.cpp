@@ -20,6 +20,7 @@ struct MapCache::Entry final : BuildContext {
     std::string id;
     std::shared_ptr<const pm::Scene> preloaded;
     Ticket ticket;               // predicted cost and tenant
+    const std::atomic<std::size_t>* running_peak = nullptr; // the cache's sum over running builds
     double tag = 0.0;            // fair-queuing virtual start
     pm::CancelToken cancel;
     std::promise<AssetsPtr> promise;
@@ -39,6 +40,7 @@ struct MapCache::Entry final : BuildContext {
     std::string phase = "queued";
 
     const pm::CancelToken& cancel_token() const override { return cancel; }
+    std::size_t running_peak_bytes() const override { return running_peak ? running_peak->load() : 0; }
     void report(std::string_view p, double overall) override {
         std::lock_guard lock(progress_mutex);
         phase = p;
@@ -112,6 +114,7 @@ MapCache::EntryPtr MapCache::create_locked(const std::string& id, std::shared_pt
     e->preloaded = std::move(preloaded);
     if (m_options.predict) e->ticket = m_options.predict(id);
     e->ticket.tenant = tenant;
+    e->running_peak = &m_running_peak_now;
     double& finish = m_tenant_finish[tenant];
     e->tag = std::max(m_virtual, finish);
     finish = e->tag + std::max(1e-3, e->ticket.seconds);
@@ -318,6 +321,7 @@ void MapCache::build_loop(bool express) {
             e->status = BuildStatus::building;
             ++m_building;
             m_running_peak += e->ticket.peak_bytes;
+            m_running_peak_now = m_running_peak;
         }
         run_build(e);
     }
@@ -337,6 +341,7 @@ void MapCache::run_build(const EntryPtr& e) {
     std::unique_lock lock(m_mutex);
     --m_building;
     m_running_peak -= std::min(m_running_peak, e->ticket.peak_bytes);
+    m_running_peak_now = m_running_peak;
     m_cv.notify_all(); // a build waiting for memory may fit now
     std::size_t evicted = 0;
     const auto it = m_entries.find(e->id);

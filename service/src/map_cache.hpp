@@ -69,6 +69,9 @@ public:
     virtual const pm::CancelToken& cancel_token() const = 0;
     // `overall` in [0, 1] across all phases; kept monotonic by the cache.
     virtual void report(std::string_view phase, double overall) = 0;
+    // Predicted peak bytes of all the builds running now, this one included:
+    // what the process may grow by while they run.
+    virtual std::size_t running_peak_bytes() const { return 0; }
 };
 
 // Loads (unless `preloaded` is given) and builds one scene. May throw; a
@@ -201,6 +204,7 @@ private:
     std::map<std::string, double> m_tenant_finish; // fair queuing: virtual end of each tenant's last build
     double m_virtual = 0.0;
     std::size_t m_running_peak = 0;          // predicted peaks of the builds running
+    std::atomic<std::size_t> m_running_peak_now{0}; // the same, for builds' guards to read
     std::map<std::string, BuildRecord> m_records;
     std::size_t m_bytes = 0;                 // ready entries only
     std::size_t m_building = 0;

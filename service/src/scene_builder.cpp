@@ -7,6 +7,7 @@
 #include <photonmap/render.hpp>
 
 #include <cstdio>
+#include <thread>
 #include <fstream>
 #include <unistd.h>
 
@@ -65,13 +66,14 @@ std::string mb(double bytes) {
 
 // Holds a build to its prediction: it does not start when its predicted
 // peak is above the memory free, and it is stopped (BuildOverBudget) once
-// its time or its resident growth passes the prediction times the model's
-// stated bound, plus a little slack for small builds.
+// its resident growth passes the predicted peak times the model's bound
+// (plus 256 MiB), or its time the predicted seconds times the bound and the
+// machine's contention (plus 10 s).
 class BuildGuard {
 public:
     BuildGuard(const pm::BuildCost& predicted, BuildContext& ctx) : m_predicted(predicted), m_ctx(ctx) {
         const pm::CostBounds b = pm::cost_bounds();
-        m_max_seconds = predicted.seconds * b.build_seconds + 5.0;
+        m_max_seconds = predicted.seconds * b.build_seconds;
         m_max_bytes = double(predicted.peak_bytes) * b.build_bytes + double(std::size_t(256) << 20);
         const std::size_t free = available_memory_bytes();
         if (free > 0 && double(predicted.peak_bytes) > double(free))
@@ -88,15 +90,25 @@ public:
         const std::size_t rss = resident_bytes();
         if (rss > m_base) m_peak = std::max(m_peak, rss - m_base);
         char msg[256];
-        if (s > m_max_seconds) {
+        // The prediction is for a quiet machine: a build sharing the cores
+        // with others (load above the cores) is allowed that much longer.
+        const double limit = m_max_seconds * contention() + kSlackSeconds;
+        if (s > limit) {
             std::snprintf(msg, sizeof msg,
-                          "the build overran its prediction: %.1f s against a predicted %.1f s (stopped past %.1f s, "
-                          "the model's bound)", s, m_predicted.seconds, m_max_seconds);
+                          "the build overran its prediction: %.1f s against a predicted %.1f s (stopped past %.1f s: "
+                          "the model's bound, the machine's load and %.0f s of slack)",
+                          s, m_predicted.seconds, limit, kSlackSeconds);
             m_reason = msg;
-        } else if (double(m_peak) > m_max_bytes) {
-            m_reason = "the build overran its prediction: " + mb(double(m_peak)) + " resident against a predicted " +
-                       mb(double(m_predicted.peak_bytes)) + " peak (stopped past " + mb(m_max_bytes) +
-                       ", the model's bound)";
+        } else {
+            // The process grows by every build running, not this one alone:
+            // held to their predicted peaks together.
+            const double others = double(m_ctx.running_peak_bytes()) - double(m_predicted.peak_bytes);
+            const double max_bytes = m_max_bytes + std::max(0.0, others) * pm::cost_bounds().build_bytes;
+            if (double(m_peak) > max_bytes)
+                m_reason = "the build overran its prediction: the process grew " + mb(double(m_peak)) +
+                           " against a predicted " + mb(double(m_predicted.peak_bytes)) + " peak (" +
+                           mb(std::max(0.0, others)) + " for the other builds running; stopped past " +
+                           mb(max_bytes) + ", the model's bound)";
         }
         if (!m_reason.empty()) m_token.cancel();
     }
@@ -108,6 +120,15 @@ public:
     std::size_t peak() const { return m_peak; }
 
 private:
+    static constexpr double kSlackSeconds = 10.0;
+    // Runnable work per core (1-minute load average), at least 1.
+    static double contention() {
+        double load = 0.0;
+        std::ifstream("/proc/loadavg") >> load;
+        const double cores = std::max(1u, std::thread::hardware_concurrency());
+        return std::max(1.0, load / cores);
+    }
+
     pm::BuildCost m_predicted;
     BuildContext& m_ctx;
     pm::CancelToken m_token;

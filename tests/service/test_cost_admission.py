@@ -118,12 +118,12 @@ def test_the_work_quota_answers_429_with_retry_after(start_server, cornell_bytes
 
 def test_a_build_that_overruns_its_prediction_is_stopped(start_server, cornell_bytes):
     # A cost scale of 1e-6 makes every prediction tiny: the guard stops the
-    # build once it passes the bound's slack (5 s), instead of letting it run.
+    # build once it passes the bound's slack (10 s), instead of letting it run.
     srv = start_server("--cost-scale", "0.000001")
-    r = upload(srv, cornell_bytes, {"global_photons": 3_000_000, "caustic_photons": 30_000_000})
+    r = upload(srv, cornell_bytes, {"global_photons": 6_000_000, "caustic_photons": 40_000_000})
     assert r.status_code == 202, r.text
     sid = r.json()["id"]
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 90
     while time.monotonic() < deadline:
         s = srv.get(f"/v1/scenes/{sid}").json()
         if s["status"] in ("failed", "ready"):
