@@ -1,5 +1,5 @@
 # Every suite registers itself with CTest; labels: library, validation,
-# service, clients, browser, stress, slow, scaleout, deploy, accuracy.
+# service, clients, browser, stress, slow, scaleout, deploy, accuracy, quickstart.
 # The Python that runs the pytest suites (tests/cli, tests/clients).
 set(PHOTONMAP_CLIENTS_PYTHON "" CACHE FILEPATH
     "Python >= 3.11 with pytest (and selenium for the browser test); empty: search")
@@ -49,4 +49,7 @@ endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/deploy.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/CMakeLists.txt)
   add_subdirectory(accuracy)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/quickstart/CMakeLists.txt)
+  add_subdirectory(quickstart)
 endif()
