@@ -9,7 +9,7 @@
 namespace pm::detail {
 
 enum class EstimateFilter {
-    box,  // METHOD.md: plain sum over pi r^2
+    box,  // docs/method.md: plain sum over pi r^2
     cone, // Jensen's cone filter (k = 1): sharper caustics, same expectation on flat density
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The four components of METHOD.md at one camera sample:
+// The four components of docs/method.md at one camera sample:
 //   I1 direct (shadow rays), I2 specular/glossy (recursive ray tracing),
 //   I3 caustics (caustic map), I4 indirect diffuse (final gather over the
 //   precomputed global-map irradiance), plus emitted light and the `photons`

@@ -15,7 +15,7 @@ namespace pm::detail {
 
 inline constexpr float kPi = std::numbers::pi_v<float>;
 
-// METHOD.md's point-light sampler: draw points in [-1,1]^3 until one falls
+// The point-light sampler of docs/method.md: draw points in [-1,1]^3 until one falls
 // inside the unit ball, then normalise. Uniform over the sphere, pdf 1/(4 pi).
 inline glm::vec3 sample_sphere_rejection(Rng& rng) {
     for (;;) {

@@ -18,7 +18,7 @@ struct EmittedRay {
                                  // emitters); environment: by direction
 };
 
-// Point: METHOD.md's rejection sampler over the sphere. Spot: uniform in the
+// Point: the rejection sampler of docs/method.md over the sphere. Spot: uniform in the
 // outer cone, accepted with the glTF falloff (so every photon carries equal
 // power). Directional: uniform over a disk covering the scene's bounding
 // sphere. Area: a triangle by power (AreaLightSampler), a uniform point in
