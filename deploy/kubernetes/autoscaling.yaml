@@ -23,8 +23,8 @@ spec:
           name: photonmap_render_queue_waiting
         target:
           type: AverageValue
-          # Two frames waiting per replica: at ~0.4 frames/s per 2-core
-          # replica at 128² that is ~5 s of queue (docs/scale-out.md).
+          # Two frames waiting per replica: at ~4 frames/s per 2-core replica
+          # at 256² that is ~0.5 s of queue (docs/performance.md).
           averageValue: "2"
   behavior:
     scaleUp:
