@@ -12,12 +12,12 @@ if(PHOTONMAP_BUILD_TESTS)
   set_tests_properties(bench_smoke PROPERTIES LABELS "bench" TIMEOUT 600)
 endif()
 
-# Issue 10's performance benchmark (cold, cached, orbit, raw Embree / bare
+# The performance benchmark (cold, cached, orbit, raw Embree / bare
 # FLANN ratios, thread scaling, bytes per photon); --json for the record.
 find_package(embree 3 REQUIRED CONFIG)
 add_executable(perf_bench perf_bench.cpp)
 target_link_libraries(perf_bench PRIVATE photonmap_internal embree pm_flann)
 
-# Load time of one glTF/GLB (README, glTF section: one JSON parse per load).
+# Load time of one glTF/GLB (docs/gltf-mapping.md: one JSON parse per load).
 add_executable(load_bench load_bench.cpp)
 target_link_libraries(load_bench PRIVATE photonmap)

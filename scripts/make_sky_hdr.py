@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes a procedural equirectangular sky as a Radiance .hdr (no dependencies):
 a blue gradient brighter towards the horizon, a dim brown ground and a sun disc,
-in photonmap's orientation (README "Environment light": row 0 = +Y, the image
+in photonmap's orientation (docs/environment.md: row 0 = +Y, the image
 centre looks along +X, u = 0.75 along +Z).
 
   scripts/make_sky_hdr.py OUT.hdr [--width 512] [--sun-elevation 35] [--sun-azimuth 60]

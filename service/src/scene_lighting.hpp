@@ -4,7 +4,7 @@
 //   default_light=false no default light for a scene that has none
 // They change the scene itself, so they are part of its id (content hash)
 // and stored with it. An image environment travels inside the GLB instead
-// (scene extras "photonmap_environment", README "Environment light").
+// (scene extras "photonmap_environment", docs/environment.md).
 #include "http_types.hpp"
 
 #include <nlohmann/json.hpp>

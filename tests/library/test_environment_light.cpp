@@ -246,7 +246,7 @@ TEST(DefaultLight, LightlessDuckIsVisible) {
 }
 
 // An image environment carried by the glTF itself: scenes[0].extras names a
-// bufferView holding the .hdr bytes (README "Environment light").
+// bufferView holding the .hdr bytes (docs/environment.md).
 TEST(EnvironmentLight, ImageNamedByTheGltfSceneExtras) {
     pm::test::GltfBuilder b;
     b.quad({-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, b.diffuse(glm::vec3(0.5f)));

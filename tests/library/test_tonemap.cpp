@@ -33,7 +33,7 @@ TEST(ToneCurve, AcesIsMonotoneAndRollsHighlightsOff) {
     EXPECT_LT(aces_gray(2.0f), 1.0f);
     EXPECT_GT(aces_gray(1000.0f), 0.95f);
     // Mid grey 0.18 comes out near 0.106 display-linear (the ACES look is darker
-    // than clip; README "PNG tone curves" suggests --exposure 1.6 to match).
+    // than clip; docs/cli.md suggests --exposure 1.6 to match).
     EXPECT_NEAR(aces_gray(0.18f), 0.106f, 0.005f);
 }
 

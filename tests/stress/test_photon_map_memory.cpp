@@ -9,7 +9,7 @@
 
 namespace {
 
-// The README (Performance) documents at most this many bytes per stored global photon
+// docs/performance.md documents at most this many bytes per stored global photon
 // (estimated 41: the 12-byte packed photon, ~18 of kd-tree holding its
 // position, ~7 of irradiance at every 4th photon and its own kd-tree, ~2 of
 // gather records).

@@ -1,6 +1,6 @@
 #pragma once
 // Quality presets taken from the measured accuracy-vs-time Pareto front of
-// the Cornell box (bench/, README "Accuracy vs time"). A preset sets both
+// the Cornell box (bench/, docs/accuracy.md). A preset sets both
 // photon and render settings; explicit settings applied afterwards override it.
 #include <photonmap/settings.hpp>
 #include <string>

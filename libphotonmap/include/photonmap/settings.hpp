@@ -42,7 +42,7 @@ struct RenderSettings {
     // Jittered, stratified camera samples per pixel in the first pass. The
     // defaults equal the "default" preset: 1 sample everywhere, up to 17 where
     // the adaptive pass sees an edge or noise (the light's outline and its
-    // reflections dominate the error; README "Performance").
+    // reflections dominate the error; docs/performance.md).
     int spp = 1;
     // Adaptive sampling: a pixel whose samples disagree (standard error of its
     // mean above adaptive_error, in linear radiance) takes further batches of

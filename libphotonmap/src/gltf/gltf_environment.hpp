@@ -1,6 +1,6 @@
 #pragma once
-// The environment light a glTF carries for itself (README "Environment
-// light"): the scene's extras entry
+// The environment light a glTF carries for itself (docs/environment.md):
+// the scene's extras entry
 //   "extras": {"photonmap_environment": {"bufferView": N, "radiance": [r, g, b]}}
 // where bufferView N holds a Radiance .hdr or OpenEXR equirectangular image
 // (its bytes as in the file) and radiance multiplies it; without bufferView,
