@@ -1,4 +1,4 @@
-// Load time of a glTF/GLB file (issue 9, part 8: the JSON is parsed once):
+// Load time of a glTF/GLB file (the JSON is parsed once, docs/gltf-mapping.md):
 // Scene::load_from_memory on bytes already in memory, repeated, min and
 // median in milliseconds. The file's bytes are read once, outside the timing.
 // --upload times photonmapd's path instead: GltfInput::read, the triangle

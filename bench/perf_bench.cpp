@@ -1,4 +1,4 @@
-// The performance benchmark of issue 10, one command:
+// The performance benchmark (docs/performance.md), one command:
 //   perf_bench --scene S.gltf --reference R.exr [--size 512] [--quality default]
 //              [--orbit 24] [--json out.json]
 // It measures, in one run and one process:

@@ -16,8 +16,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 THREADS = 2
-# The quality presets as pm::apply_quality sets them (adaptive sampling; no longer
-# rungs of the ladder since issue 10's retuning): bench_grid's "quality" sweep.
+# The quality presets as pm::apply_quality sets them (adaptive sampling, so not
+# rungs of the ladder): bench_grid's "quality" sweep.
 PRESETS = {"preview": "quality=preview", "default": "quality=default", "final": "quality=final"}
 # The one-knob sweeps vary the library's defaults, which are the default preset.
 DEFAULTS = "quality=default"

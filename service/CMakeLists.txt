@@ -1,4 +1,4 @@
-# photonmapd: the HTTP render service (issue 3, docs/api.md).
+# photonmapd: the HTTP render service (docs/service.md, docs/api.md).
 find_package(PkgConfig REQUIRED)
 # No CMake config ships with Debian's httplib; its .pc adds the SSL/zlib/brotli
 # defines without which the compiled library's class layouts differ (segfault).

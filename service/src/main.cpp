@@ -70,8 +70,8 @@ void drain(double seconds, const sigset_t& signals, std::atomic<bool>& draining,
 // are mmapped and returned to the system when freed (the default threshold
 // grows to the largest block freed, after which such blocks stay in the heap),
 // and at most 4 arenas are kept (one per thread by default: each of the 128
-// connection threads could retain a 64 MiB body). Measured in issue 12: five
-// gzip bombs in a row peaked at 139 MiB and left 75 MiB resident before.
+// connection threads could retain a 64 MiB body; tests/service/test_soak.py
+// and test_memory_retention.py hold RSS to a budget).
 void tune_allocator() {
     mallopt(M_MMAP_THRESHOLD, 1 << 20);
     mallopt(M_ARENA_MAX, 4);
@@ -103,7 +103,7 @@ int run(pmd::ServiceConfig config) {
     metrics.add_gauge("photonmap_render_queue_waiting", "Frames waiting for a render worker", [&] { return double(renders.waiting()); });
     metrics.add_gauge("photonmap_renders_running", "Frames being rendered now", [&] { return double(renders.running()); });
     // The allocator's view (glibc mallinfo2), beside RSS: bytes in use by the
-    // program, and bytes freed but still held by malloc (issue 12, L7).
+    // program, and bytes freed but still held by malloc (retention, not leaks).
     metrics.add_gauge("photonmap_malloc_in_use_bytes", "Heap bytes allocated and not freed (mallinfo2 uordblks + hblkhd)",
                       [] { const struct mallinfo2 m = mallinfo2(); return double(m.uordblks + m.hblkhd); });
     metrics.add_gauge("photonmap_malloc_free_held_bytes", "Heap bytes freed but kept by malloc (mallinfo2 fordblks)",

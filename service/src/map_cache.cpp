@@ -47,9 +47,9 @@ struct MapCache::Entry final : BuildContext {
 namespace {
 
 // Evicted maps are freed (unless a render still holds them), but glibc keeps
-// freed memory in its arenas: with a 20 MB budget and 30 builds RSS grew from
-// 27 to 122 MB while the bytes in use stayed at the cache's ~24 MB (issue 12,
-// L7: retention, not a leak). malloc_trim returns the free pages to the system.
+// freed memory in its arenas: builds that evict each other under a small
+// budget grow RSS while the bytes in use stay at the cache's size (retention,
+// not a leak). malloc_trim returns the free pages to the system.
 void release_free_memory() { malloc_trim(0); }
 
 // Sorts a failed build's exception into an error code and message.

@@ -1,5 +1,5 @@
 #pragma once
-// POST /v1/scenes parameters that shape a scene's light (issue 9):
+// POST /v1/scenes parameters that shape a scene's light:
 //   environment=R,G,B   a constant environment light of that radiance
 //   default_light=false no default light for a scene that has none
 // They change the scene itself, so they are part of its id (content hash)

@@ -2,8 +2,8 @@
 // Where uploads are loaded (validation, geometry, BVH, effects analysis of
 // the document the precheck parsed on the HTTP thread, gltf_precheck.hpp):
 // on the loader's own thread, one load at a time, and once per scene id
-// however many identical POSTs race (issue 12, H4: eight identical POSTs used
-// to load eight times, each inside its HTTP handler). With one thread the
+// however many identical POSTs race (loading inside each HTTP handler would
+// load eight racing copies eight times). With one thread the
 // memory of loading is that of one upload (beside the bodies and parsed
 // documents of the uploads waiting), which --max-triangles and
 // --max-body-bytes bound; a caller whose id is already loading waits for

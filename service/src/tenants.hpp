@@ -1,5 +1,5 @@
 #pragma once
-// Which tenant sees which scene, and what each may use (issue 12). Scenes are
+// Which tenant sees which scene, and what each may use. Scenes are
 // stored once per id (the content hash of the bytes and photon settings), so
 // two tenants uploading the same bytes share one copy; each tenant that
 // uploaded it is listed in the scene's "owners" attachment and sees it, and a

@@ -1,4 +1,4 @@
-# End-to-end accuracy tests through the public API (issue 8): scenes with
+# End-to-end accuracy tests through the public API: scenes with
 # independent references held by region, and closed-form answers (a GGX
 # highlight, mixed-material and diffuse furnaces). Label `accuracy`; all fast.
 find_package(GTest REQUIRED CONFIG)

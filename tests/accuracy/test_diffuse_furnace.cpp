@@ -4,7 +4,7 @@
 // first diffuse hit, times a / pi - must read the reflected part a Le / (1 - a)
 // whatever the number k of photons per estimate. An estimate that counts the
 // photon it is centred on reads high by about k / (k - 1) ... k / (k - 2)
-// (+15.6 % at k = 8, +7.0 % at 16, +2.0 % at 64 here before issue 8).
+// (about +15 % at k = 8, +7 % at 16, +2 % at 64).
 #include "../support/gltf_builder.hpp"
 
 #include <photonmap/photonmap.hpp>

@@ -1,5 +1,5 @@
 // Beer-Lambert absorption inside KHR_materials_volume solids, on every
-// segment (issue 8, item 7), against closed forms written here from the
+// segment, against closed forms written here from the
 // extension's definition, not from the library:
 //
 //   sigma_a = -ln(attenuationColor) / attenuationDistance,   T(d) = exp(-sigma_a d)
@@ -62,7 +62,7 @@ void expect_relative(const glm::dvec3& got, const glm::dvec3& want, double tol, 
 //      L = Le (1 - R) T(1.5) / (1 - R^2 T(4)).
 //  - Wall inside at z = -0.5 (facing the camera): L = Le T(1), no interface.
 // No light is involved but the wall itself, so the camera's first segment
-// inside the medium is all that is tested; before issue 8 it was not attenuated.
+// inside the medium is all that is tested: that segment must be attenuated too.
 TEST(Media, CameraInsideAbsorbingGlassSeesAnEmitterAttenuatedByItsMedium) {
     constexpr double kLe = 2.0;
     for (const bool inside : {false, true}) {

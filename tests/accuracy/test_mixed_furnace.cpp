@@ -15,9 +15,9 @@
 // and the camera at the centre sees every wall point at normal incidence:
 //   L(1) = (Le + d E) / (1 - m C) = Le / ((1 - d J) (1 - m C)).
 // (Constant s instead of Fresnel gives J = 1 / (1 - s) and the plain
-// Le / (1 - d - s): 5 for d = s = 0.4, the case issue 8 reports at 4.10.)
-// Before issue 8 this scene rendered 4.10 / 3.00 / 1.95 against 5.09 / 3.38 / 2.02
-// (-19 / -11 / -3.5 %): gather rays dropped the mirror part of the walls.
+// Le / (1 - d - s): 5 for d = s = 0.4.)
+// Gather rays that dropped the mirror part of the walls would read this scene
+// low by about 19 / 11 / 3.5 % against 5.09 / 3.38 / 2.02.
 //
 // Rough lobes have no closed form; their answer is bounded below by the
 // diffuse walk alone, Le / (1 - d), and above by energy conservation, a lobe

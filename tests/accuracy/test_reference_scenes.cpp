@@ -34,8 +34,8 @@ Rendered render_at_128(const std::string& name) {
 // roughness 0.35) and a white Lambert sphere, lit by the area light and a point
 // light; reference by Mitsuba 3 and LuxCore agreeing (scenes/README.md).
 // Without next-event estimation on the glossy lobe the gold sphere loses the
-// point light's highlight (-17/-23/-35 % in its highlight region, -9/-17/-27 %
-// over the sphere, measured before issue 8); the walls are right either way.
+// point light's highlight (by a fifth to a third in its highlight region, and
+// by a tenth to a quarter over the sphere); the walls are right either way.
 TEST(CornellGlossyReference, RegionMeansMatchTheReference) {
     const Rendered r = render_at_128("cornell-glossy");
     const pm::Image& img = r.frame.layer(pm::Layer::combined);

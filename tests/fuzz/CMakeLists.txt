@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 5). They are built only by a separate clang
+# libFuzzer targets. They are built only by a separate clang
 # configure with -DPHOTONMAP_FUZZ=ON (tests/fuzz/run_fuzzers.sh configures
 # build-fuzz with -fsanitize=fuzzer-no-link,address,undefined for everything
 # and links these with -fsanitize=fuzzer). The normal build registers that

@@ -1,4 +1,4 @@
-"""Issue 11: photonmapd replicas behind HAProxy (deploy/haproxy/haproxy.cfg),
+"""photonmapd replicas behind HAProxy (deploy/haproxy/haproxy.cfg),
 sharing one data directory, on loopback."""
 
 from __future__ import annotations

@@ -42,7 +42,7 @@ add_test(NAME service.pytest
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(service.pytest PROPERTIES LABELS service TIMEOUT 600 ENVIRONMENT "${pm_service_env}")
 
-# The soak of issue 12 (~2 minutes): uploads, frames, paths, deletes, bad
+# The soak (~2 minutes): uploads, frames, paths, deletes, bad
 # inputs and slow clients mixed; zero 5xx on valid requests, peak RSS budget.
 add_test(NAME service.soak
   COMMAND ${pm_service_python} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_soak.py

@@ -56,7 +56,7 @@ def with_accessor_past_buffer(doc: dict) -> dict:
 def instanced_mesh(triangles: int, nodes: int) -> dict:
     """One mesh of `triangles` small triangles (a strip of quads, indexed) placed
     on `nodes` nodes, with a point light: small to upload, `triangles * nodes`
-    triangles once instanced (issue 12, H4)."""
+    triangles once instanced (a small upload that loads into a huge scene)."""
     quads = (triangles + 1) // 2
     positions = bytearray()
     for q in range(quads + 1):

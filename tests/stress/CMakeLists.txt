@@ -1,4 +1,4 @@
-# The stress suite (issue 5): nasty scenes, analytic checks, bounded in time.
+# The stress suite: nasty scenes, analytic checks, bounded in time.
 # Quick cases are labelled `stress`; slow ones (test suites named *Slow) are
 # labelled `stress;slow`. All of them run in CI.
 find_package(GTest REQUIRED CONFIG)

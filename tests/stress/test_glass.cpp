@@ -167,7 +167,7 @@ TEST(Glass, SlabWithCoplanarFacesVanishesInTheFurnace) {
             b.box({-0.6f, -0.5f, -0.6f}, {0.6f, -0.3f, 0.2f}, glass, false);
         }
         const FurnaceView v = render_furnace(b);
-        // 0.15 for the zero-thickness slab (h8a, issue 8): with Russian roulette
+        // 0.15 for the zero-thickness slab: with Russian roulette
         // instead of hard depth cuts one 6x6 corner block sits at 0.88 at this
         // sample count (noise at the slab's edge; the image mean is held at 0.06).
         expect_invisible(v.frame, variant == 0 ? 0.15 : 0.12);

@@ -1,8 +1,8 @@
 #pragma once
 // A scan of JSON text before it is parsed. nlohmann::json builds the whole
 // document first and applies no limit of its own, so 8 MiB of "[[[[" cost
-// 695 MB and 16 MiB of small values 1.24 GB before any check could run
-// (issue 12, H3); a deep document also endangers the recursive walks made
+// hundreds of MB and 16 MiB of small values over a GB before any check could
+// run; a deep document also endangers the recursive walks made
 // over it afterwards. This pass walks the bytes once with O(1) memory,
 // skipping strings, and stops at the first limit crossed, so what is then
 // parsed is bounded by the limits. It is the one scanner of the project: the

@@ -3,7 +3,7 @@
 // and by memory. A query scans every leaf it reaches whole, so small leaves
 // suit the 1- and 9-nearest lookups made at every camera sample and gather
 // ray; but FLANN's 40-byte nodes cost about 140 / leaf bytes a point, and
-// the maps must stay within 40 bytes per stored photon (issue 10).
+// the maps are meant to stay within 40 bytes per stored photon.
 
 namespace pm::detail {
 

@@ -15,11 +15,11 @@ struct Preset {
     int gather_rays;
 };
 
-// Retuned for the world-space caches and adaptive sampling (issue 10,
-// README "Performance"): indirect and caustic light come smooth from the
+// Tuned for the world-space caches and adaptive sampling
+// (docs/performance.md): indirect and caustic light come smooth from the
 // caches, so the error is in edges (the light's outline, its reflections),
-// which the second pass refines. Before: 4/16/36 uniform spp; default's
-// 512^2 frame 23.8 CPU s at RMSE 0.0265, now ~1.5 CPU s at ~0.030.
+// which the second pass refines with up to max_spp samples. What each preset
+// costs and how close it gets: docs/accuracy.md (bench/results/pareto.md).
 constexpr Preset kPresets[] = {
     {"preview", 50'000, 500'000, 1, 5, 0.04, 2},
     {"default", 200'000, 2'000'000, 1, 17, 0.02, 4},

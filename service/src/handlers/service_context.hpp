@@ -22,8 +22,8 @@ struct ServiceContext {
     MapCache& cache;
     RenderQueue& renders;
     Metrics& metrics;
-    SceneLoader& loader; // uploads load here, once per id (issue 12, H4)
-    Tenants& tenants;    // who sees which scene, quotas (issue 12)
+    SceneLoader& loader; // uploads load here, once per id, however many race
+    Tenants& tenants;    // who sees which scene, quotas
     // Set by main on SIGTERM with --drain-seconds: /healthz answers 503 so that
     // proxies and Kubernetes stop sending new work.
     const std::atomic<bool>* draining = nullptr;
