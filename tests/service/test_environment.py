@@ -1,4 +1,4 @@
-"""The environment light and the default light through photonmapd (issue 9):
+"""The environment light and the default light through photonmapd:
 `environment=R,G,B` and `default_light=false` on POST /v1/scenes are part of
 the scene id and change the image; an image environment carried inside the GLB
 (scenes[0].extras.photonmap_environment naming a bufferView); the default light

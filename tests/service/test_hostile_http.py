@@ -1,8 +1,8 @@
-"""Issue 12, the HTTP layer under hostile clients: each test repeats one
-attack against a real photonmapd on 127.0.0.1 and asserts the answer and the
-server's peak RSS (VmHWM) against a stated budget. Budgets are far below what
-the unfixed server reached (numbers in the comments) and far above what the
-fixed one needs, so they fail on the attack, not on noise."""
+"""The HTTP layer under hostile clients: each test repeats one attack against
+a real photonmapd on 127.0.0.1 and asserts the answer and the server's peak
+RSS (VmHWM) against a stated budget. Budgets are far below what a server
+without the defence reaches (hundreds of MB) and far above what photonmapd
+needs, so they fail on the attack, not on noise."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ REPO = Path(__file__).resolve().parents[2]
 
 # The server's own footprint is ~30 MiB; every budget below leaves room for it.
 SMALL_BUDGET = 128 * MiB
-DEFAULT_LIMITS_BUDGET = 512 * MiB  # issue 12: no single request above this at the default limits
+DEFAULT_LIMITS_BUDGET = 512 * MiB  # no single request above this at the default limits
 
 
 def gzip_bomb(expanded: int) -> bytes:
@@ -36,9 +36,10 @@ def gzip_bomb(expanded: int) -> bytes:
     return b"".join(parts)
 
 
-# -- H1 --------------------------------------------------------------------------
+# -- compressed bodies ---------------------------------------------------------------
 def test_gzip_bomb_stops_at_the_body_limit(start_server):
-    """Unfixed: a 291 KB gzip body expanding to 300 MB got 413 after a 575 MB peak."""
+    """A 291 KB gzip body expanding to 300 MB: 413 once the decompressed bytes pass
+    the limit, not after inflating it all."""
     srv = start_server("--max-body-bytes", "1M")
     bomb = gzip_bomb(300 * MiB)
     assert len(bomb) < 400_000
@@ -55,7 +56,7 @@ def test_gzip_bomb_stops_at_the_body_limit(start_server):
     assert srv.healthy()
 
 
-# -- H2 --------------------------------------------------------------------------
+# -- chunked bodies ------------------------------------------------------------------
 def send_chunked(srv, total: int, chunk: int = MiB, path: str = "/v1/scenes") -> tuple[int, dict, bytes]:
     """Streams `total` bytes chunked; stops sending when the server answers or closes."""
     s = connect(srv, timeout=30)
@@ -77,7 +78,7 @@ def send_chunked(srv, total: int, chunk: int = MiB, path: str = "/v1/scenes") ->
 
 
 def test_chunked_body_stops_at_the_limit(start_server):
-    """Unfixed: 300 MB chunked was held whole before the 413 (peak 542 MB)."""
+    """300 MB chunked: 413 as the limit is passed, without holding the body whole."""
     srv = start_server("--max-body-bytes", "8M")
     status, _, body = send_chunked(srv, 300 * MiB)
     assert status == 413, body[:300]
@@ -96,7 +97,7 @@ def test_chunked_body_at_the_default_limit_stays_under_512_mib(start_server):
     assert peak < DEFAULT_LIMITS_BUDGET, f"peak RSS {peak / MiB:.0f} MiB"
 
 
-# -- H6: framing -------------------------------------------------------------------
+# -- framing headers -----------------------------------------------------------------
 @pytest.mark.parametrize("length,status", [
     ("99999999999999999999999", 400),  # does not fit 64 bits
     ("-1", 400),
@@ -104,7 +105,7 @@ def test_chunked_body_at_the_default_limit_stays_under_512_mib(start_server):
     ("1000000000000", 413),            # 1 TB announced, nothing sent
 ])
 def test_absurd_content_length_is_answered_at_once(start_server, length, status):
-    """Unfixed: an absurd or negative Content-Length never got an answer."""
+    """An absurd or negative Content-Length is answered at once, not left waiting."""
     srv = start_server()
     t0 = time.monotonic()
     got, _, body = raw_request(srv, f"POST /v1/scenes HTTP/1.1\r\nHost: x\r\nContent-Type: model/gltf+json\r\n"
@@ -114,7 +115,8 @@ def test_absurd_content_length_is_answered_at_once(start_server, length, status)
 
 
 def test_put_without_a_body_is_answered(start_server):
-    """Unfixed: a PUT without Content-Length waited for a body until the read timeout (120 s)."""
+    """A PUT without Content-Length is an empty body, answered at once (not after the
+    120 s read timeout spent waiting for a body)."""
     srv = start_server()
     status, _, body = raw_request(srv, b"PUT /v1/scenes HTTP/1.1\r\nHost: x\r\n\r\n", timeout=15)
     assert status == 405, body[:300]
@@ -134,11 +136,11 @@ def test_unsupported_transfer_and_content_encoding(start_server):
     assert_error(r, 415, "unsupported_media_type")
 
 
-# -- H6: slow clients ----------------------------------------------------------------
+# -- slow clients --------------------------------------------------------------------
 @pytest.mark.time_limit(90)
 def test_forty_slow_clients_do_not_starve_healthz(start_server):
-    """Unfixed: 40 clients trickling header lines left /healthz unanswered for 45 s
-    (32 HTTP threads, each pinned by a client sending a byte before every read timeout)."""
+    """40 clients trickling header lines, each sending a byte before every read
+    timeout, must not pin every HTTP thread: /healthz keeps answering."""
     srv = start_server()
     with SlowClients(srv, 40, interval=1.0, max_seconds=30):
         latencies = [healthz_latency(srv, timeout=10) for _ in range(5)]
@@ -176,7 +178,7 @@ def test_full_pool_evicts_the_slowest_head(start_server):
 
 @pytest.mark.time_limit(60)
 def test_sigterm_is_not_delayed_by_an_unfinished_header(start_server):
-    """Unfixed: one unfinished request head delayed SIGTERM by the 120 s read timeout."""
+    """An unfinished request head must not delay SIGTERM by the 120 s read timeout."""
     srv = start_server()
     s = connect(srv)
     s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-Partial: ")
@@ -189,10 +191,11 @@ def test_sigterm_is_not_delayed_by_an_unfinished_header(start_server):
     s.close()
 
 
-# -- H5, M5: Range -------------------------------------------------------------------
+# -- Range -------------------------------------------------------------------------
 @pytest.mark.time_limit(60)
 def test_many_ranges_on_a_static_file_are_refused(start_server):
-    """Unfixed: 2600 ranges of /app.js returned 64.6 MB; eight at once peaked at 954 MB."""
+    """2600 ranges of /app.js would return tens of MB per request (and eight at once
+    near a GB of memory): several ranges are refused with 416."""
     web = REPO / "clients" / "web"
     if not (web / "app.js").is_file():
         pytest.skip("clients/web/app.js not found")
@@ -220,7 +223,7 @@ def test_many_ranges_on_a_static_file_are_refused(start_server):
 
 
 def test_range_on_api_responses_is_ignored(start_server):
-    """Unfixed: a Range header on an API response gave 200 with a partial body."""
+    """A Range header on an API response is ignored: 200 with the whole body."""
     srv = start_server()
     r = srv.get("/healthz", headers={"Range": "bytes=0-3"})
     assert r.status_code == 200 and r.json()["status"] == "ok", r.content
@@ -229,15 +232,16 @@ def test_range_on_api_responses_is_ignored(start_server):
     assert r.headers.get("Accept-Ranges") == "none"
 
 
-# -- L1, L2, L4, L5 --------------------------------------------------------------------
+# -- parameters, forms, logs, error codes -------------------------------------------
 def test_identical_duplicate_parameter_is_refused(server, cornell_id):
-    """Unfixed: width=32&width=32 was accepted (httplib drops repeated identical pairs)."""
+    """width=32&width=32 is refused, naming the parameter (httplib alone drops repeated
+    identical pairs)."""
     r = server.get(f"/v1/scenes/{cornell_id}/frame?width=32&width=32&height=32&spp=1")
     assert_error(r, 400, "bad_request", "width")
 
 
 def test_form_upload_is_415(start_server):
-    """Unfixed: a form-urlencoded upload got 413 (httplib's 8 KB form limit)."""
+    """A form-urlencoded upload is 415, not httplib's 413 of its 8 KB form limit."""
     srv = start_server()
     r = srv.post("/v1/scenes", data={"a": "x" * 20000})
     assert_error(r, 415, "unsupported_media_type")
@@ -246,7 +250,7 @@ def test_form_upload_is_415(start_server):
 
 
 def test_access_log_escapes_control_characters(binary, tmp_path):
-    """Unfixed: a request path could inject log lines and terminal escapes."""
+    """A request path cannot inject log lines or terminal escapes: they are logged as \\xNN."""
     from photonmapd_process import Photonmapd
     srv = Photonmapd(binary, tmp_path / "d", log_dir=tmp_path).start()
     try:
@@ -261,7 +265,7 @@ def test_access_log_escapes_control_characters(binary, tmp_path):
 
 
 def test_http_layer_errors_have_their_own_code(start_server):
-    """Unfixed: a 9000-byte request line got 'HTTP 414' with code bad_request."""
+    """A 9000-byte request line is 414 with code uri_too_long, not bad_request."""
     srv = start_server()
     status, _, body = raw_request(srv, b"GET /" + b"a" * 9000 + b" HTTP/1.1\r\nHost: x\r\n\r\n")
     assert status == 414

@@ -1,8 +1,8 @@
-"""Issue 12, uploads under hostile clients: JSON that costs more to parse than
-it weighs (H3), small files that instance into huge scenes (H4), identical
-POSTs racing (H4), a GLB with a JSON media type (L6), a frame waiting for a
-scene deleted mid-build (L3), and frames waiting for builds (H6). Each
-asserts the answer and the server's peak RSS against a stated budget."""
+"""Uploads under hostile clients: JSON that costs more to parse than it
+weighs, small files that instance into huge scenes, identical POSTs racing, a
+GLB with a JSON media type, a frame waiting for a scene deleted mid-build, and
+frames waiting for builds. Each asserts the answer and the server's peak RSS
+against a stated budget."""
 
 from __future__ import annotations
 
@@ -20,7 +20,8 @@ BUDGET = 128 * MiB  # the server's own ~30 MiB plus what one refused upload may 
 
 
 def test_deep_json_is_refused_before_parsing(start_server):
-    """Unfixed: 8 MiB of '[' -> 422 at a 695 MB peak."""
+    """8 MiB of '[' is refused (422) by the scan before parsing, which would take
+    hundreds of MB."""
     srv = start_server()
     r = srv.upload(b"[" * (8 * MiB))
     assert_error(r, 422, "invalid_scene", "nested deeper")
@@ -30,7 +31,8 @@ def test_deep_json_is_refused_before_parsing(start_server):
 
 
 def test_many_small_json_values_are_refused_and_memory_released(start_server):
-    """Unfixed: 16 MiB of balanced '[],' -> 1.24 GB peak, 1.1 GB still held afterwards."""
+    """16 MiB of balanced '[],' is refused by the value count before parsing (over a
+    GB if parsed), and nothing of it stays held afterwards."""
     srv = start_server()
     body = b"[" + b"[]," * (16 * MiB // 3) + b"[]]"
     r = srv.upload(body)
@@ -51,8 +53,8 @@ def test_deep_camera_path_is_refused(start_server, cornell_bytes):
 
 
 def test_instancing_past_the_triangle_cap_is_refused_before_loading(start_server):
-    """Unfixed: a 531 KB glTF (a 10k-triangle mesh on 1000 nodes) took 5.4 s in the
-    POST handler and 1.56 GB."""
+    """A 531 KB glTF (a 10k-triangle mesh on 1000 nodes) is refused from its accessor
+    counts before loading, which would take seconds and over a GB."""
     srv = start_server()
     body = to_bytes(instanced_mesh(10_000, 1000))
     assert len(body) < 600_000
@@ -68,7 +70,7 @@ def test_instancing_past_the_triangle_cap_is_refused_before_loading(start_server
 
 
 def test_identical_posts_racing_load_once(start_server):
-    """Unfixed: eight identical POSTs at once loaded eight times (8 x ~110 MB here)."""
+    """Eight identical POSTs at once load once (~110 MB), not eight times."""
     srv = start_server()
     body = to_bytes(instanced_mesh(100_000, 8))  # 800k triangles: ~100 MB to load
     params = {"global_photons": 1000, "caustic_photons": 0}
@@ -90,7 +92,7 @@ def test_identical_posts_racing_load_once(start_server):
 
 
 def test_glb_sent_as_json_is_415(start_server, cornell):
-    """Unfixed: a GLB sent as application/json was accepted."""
+    """A GLB sent as application/json or model/gltf+json is 415 naming model/gltf-binary."""
     srv = start_server()
     glb = to_glb(cornell)
     for t in ("application/json", "model/gltf+json"):
@@ -106,7 +108,8 @@ def slow_build_scene(srv, cornell_bytes, seed=1) -> str:
 
 
 def test_frame_waiting_for_a_scene_deleted_mid_build_is_404(start_server, cornell_bytes):
-    """Unfixed: 503 (as if the server were shutting down) instead of 404."""
+    """404 for a scene deleted while a frame waits for its build, not a 503 as if the
+    server were shutting down."""
     srv = start_server()
     sid = slow_build_scene(srv, cornell_bytes)
     result = {}

@@ -1,16 +1,16 @@
-"""Issue 12, L7: with a 20 MB cache budget, builds that evict each other kept
-growing RSS (27 -> 122 MB over 30 builds) while the cache reported 14.6 MB.
-The allocator's own numbers (mallinfo2, on /metrics) show the bytes in use
-stay at the cache's size: no leak, but glibc holding freed memory. After
-malloc_trim on eviction RSS stays near the bytes in use; this test asserts
-both: no growth of the bytes in use, and RSS within a stated margin of them."""
+"""With a 20 MB cache budget, builds that evict each other would grow RSS
+while the cache holds far less: glibc keeps freed memory, though the
+allocator's own numbers (mallinfo2, on /metrics) show the bytes in use stay
+at the cache's size. photonmapd calls malloc_trim on eviction, so RSS stays
+near the bytes in use; this test asserts both: no growth of the bytes in use,
+and RSS within a stated margin of them."""
 
 from __future__ import annotations
 
 from hostile import MiB, current_rss, peak_rss
 
 BUILDS = 12
-MARGIN = 48 * MiB  # RSS above the heap in use (code, stacks, TBB, unreturned pages); unfixed: 71 MiB at 10 builds
+MARGIN = 48 * MiB  # RSS above the heap in use (code, stacks, TBB, unreturned pages)
 
 
 def test_evictions_return_memory(start_server, cornell_bytes):

@@ -1,4 +1,4 @@
-"""Issue 12: a bounded soak of one photonmapd at its default limits (loopback):
+"""A bounded soak of one photonmapd at its default limits (loopback):
 uploads, frames, camera paths, deletes, bad inputs and slow clients mixed for
 PHOTONMAP_SOAK_SECONDS (CTest service.soak sets 120; skipped otherwise, so the
 plain pytest run does not pay for it). Asserts: zero 5xx on valid requests,
@@ -6,7 +6,7 @@ every bad input answered 4xx, /healthz always answered, peak RSS within the
 stated budget, no temporary file left in the data directory.
 
 `PHOTONMAP_SOAK_SECONDS=600 python3 -m pytest -s tests/service/test_soak.py`
-runs a longer one and prints the figures (service/README.md has one's)."""
+runs a longer one and prints the figures."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Issue 12 M1-M3: stored scenes verify themselves, a corrupt scene.json is
+"""Stored scenes verify themselves, a corrupt scene.json is
 handled, a read-only or full data directory answers 507 without naming server
 paths and /healthz says degraded, and no temporary file is left behind. Each
 test repeats the attack against a real photonmapd."""

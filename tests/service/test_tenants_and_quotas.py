@@ -1,5 +1,5 @@
-"""Issue 12: bearer tokens and tenants (--auth-tokens), per-tenant quotas
-answered 429 + Retry-After (M4), and CORS origins."""
+"""Bearer tokens and tenants (--auth-tokens), per-tenant quotas answered 429 +
+Retry-After, and CORS origins."""
 
 from __future__ import annotations
 
@@ -65,7 +65,8 @@ def test_tenants_see_only_their_scenes_and_share_identical_bytes(start_server, t
 
 
 def test_thirty_seeds_hit_the_build_quota(start_server, cornell_bytes):
-    """Unfixed (M4): 30 POSTs with 30 seeds stored 30 copies and queued 30 builds, never a 429."""
+    """30 POSTs with 30 seeds (30 distinct scenes) meet the build quota: 429 with
+    Retry-After instead of 30 queued builds."""
     srv = start_server()
     codes, retry = [], []
     for seed in range(30):
