@@ -259,7 +259,8 @@ def test_quickstart_runs_verbatim(shell, scratch, preconditions):
 
     env = {
         "HOME": str(home), "USER": name, "LOGNAME": name, "SHELL": shutil.which(shell),
-        "PATH": "/usr/local/bin:/usr/bin:/bin",  # Debian's default for a user "LANG": "C.UTF-8", "TERM": "dumb",
+        "PATH": "/usr/local/bin:/usr/bin:/bin",  # Debian's default PATH for a user
+        "LANG": "C.UTF-8", "TERM": "dumb",
         # A compiler cache for the build block (README: ccache is used when
         # installed); relative paths under base_dir make the two copies' builds share it.
         "CCACHE_DIR": str(ccache_dir), "CCACHE_BASEDIR": str(scratch),
@@ -288,7 +289,8 @@ def test_quickstart_runs_verbatim(shell, scratch, preconditions):
         while group_alive(proc.pid) and time.monotonic() < deadline:
             time.sleep(0.2)
         assert not group_alive(proc.pid), "photonmapd still runs after the quick start's kill"
-        assert port_is_free(PORT), f"127.0.0.1:{PORT} still taken after the quick start"
+        log_text = log_path.read_text(errors="replace")
+        assert "photonmapd: stopped" in log_text, f"photonmapd did not stop cleanly:\n{tail(log_path)}"
     finally:
         kill_group(proc.pid)
 
@@ -296,6 +298,8 @@ def test_quickstart_runs_verbatim(shell, scratch, preconditions):
     assert (src / "out" / "cornell.exr").read_bytes()[:4] == b"\x76\x2f\x31\x01", "CLI EXR"
     assert (src / "out" / "cornell.png").read_bytes()[:8] == png, "CLI PNG"
     assert (src / "out" / "frame.png").read_bytes()[:8] == png, "service frame"
+    # The README's own photonmapd answered (not another server on the port).
+    assert f"listening on http://127.0.0.1:{PORT}" in stdout, stdout
     assert re.search(r"^cornell ready$", stdout, re.M), stdout
     assert re.search(r"^\(256, 256, 3\) float32 0\.\d+", stdout, re.M), stdout
     assert (home / ".local" / "bin" / "photonmapd").is_file()
