@@ -27,7 +27,7 @@ spec:
           type: AverageValue
           # 30 predicted seconds of work per replica: a 2-core replica
           # drains it in about 30 s, and fair queuing keeps a light
-          # tenant's wait near one frame slice meanwhile (docs/scale-out.md).
+          # tenant's wait near one frame slice meanwhile (docs/cost-model.md).
           averageValue: "30"
   behavior:
     scaleUp:

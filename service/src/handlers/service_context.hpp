@@ -23,7 +23,7 @@ struct ServiceContext {
     MapCache& cache;
     RenderQueue& renders;
     Metrics& metrics;
-    SceneLoader& loader; // uploads load here, once per id
+    SceneLoader& loader; // uploads load here, once per id, however many race
     Tenants& tenants;    // who sees which scene, quotas
     CostCalibration& costs; // frame predictions calibrated by each scene's frames
     // Set by main on SIGTERM with --drain-seconds: /healthz answers 503 so that
