@@ -122,7 +122,7 @@ const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
              {"--exposure", "X", "PNG exposure: linear values are multiplied by X first (default 1)",
               [](RenderCommand& rc, auto& f, auto& v) { rc.png.exposure = parse_float(f, v, 0.0f, 1e6f, "(0, 1e6]"); }},
              {"--tonemap", "clip|aces", "PNG tone curve: clip at 1 (default) or aces, a filmic curve that rolls "
-                                        "highlights off instead of burning them out (README \"PNG tone curves\")",
+                                        "highlights off instead of burning them out (docs/cli.md)",
               [](RenderCommand& rc, auto& f, auto& v) {
                   try {
                       rc.png.tone = tone_curve_from_string(v);
@@ -193,7 +193,7 @@ const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
                   rc.threads.threads = int(parse_count(f, v, "a thread count"));
               }},
          }},
-        {"Lights (README \"Environment light and the default light\")",
+        {"Lights (docs/environment.md)",
          {
              {"--environment", "R,G,B|FILE", "an environment light around the scene: a constant radiance "
                                              "(one number: grey) or an equirectangular .hdr/.exr image",
