@@ -39,8 +39,9 @@ struct RenderOptions {
     // view needs). Off: the frame has no photons layer.
     bool photons_view = true;
     bool aux_layers = false; // also fill Frame::aux (albedo, normal, depth)
-    // Stopping rules. After the settings' passes, rounds of spp more samples
-    // in every pixel are added while the frame's estimated error
+    // Stopping rules. After the settings' passes, rounds of samples are
+    // added (each to the tenth of the pixels that differ most from their
+    // neighbours for their samples, doubling theirs) while the frame's estimated error
     // (Frame::error) is above target_error (> 0), and while the next round,
     // predicted from the last one, ends within time_budget seconds (> 0) of
     // the start. Either may be used alone; Frame::stopped_by says which rule

@@ -15,6 +15,7 @@
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -181,6 +182,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     struct PixelCount {
         int finite = 0;
         bool refined = false;
+        int rounds = 0; // a stopping rule's rounds this pixel took
     };
     std::vector<PixelCount> counts(std::size_t(rw) * rh);
     // A pixel's sums so far, read back from the frame (mean x finite count),
@@ -253,21 +255,56 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             pass1_error[i] = ps.taken > 1 ? float(std::sqrt(ps.m2 / (double(ps.taken - 1) * ps.taken))) : 0.0f;
         }
     };
-    // A round of a stopping rule: spp more samples in every pixel, from
-    // streams of their own (round r, pixel, sample).
+    // A round of a stopping rule: spp more samples in a pixel, from streams
+    // of their own (the pixel's round k, pixel, sample), so a pixel depends
+    // only on how many rounds it took.
     const int round_spp = std::max(1, spp);
-    auto round_pixel = [&](int round, int x, int y) {
+    // A pixel's k-th round doubles its samples (at least spp, at most 64 a
+    // round), so a few rounds reach a noisy pixel's need.
+    auto round_count = [&](int k) { return std::min(64, std::max(round_spp, (max_spp > spp ? max_spp : spp) << k)); };
+    auto round_first = [&](int k) {
+        int first = max_spp;
+        for (int i = 0; i < k; ++i) first += round_count(i);
+        return first;
+    };
+    auto round_pixel = [&](int x, int y) {
         PixelSum ps;
         resume_pixel(x, y, ps);
+        PixelCount& pc = counts[out_pixel(x, y)];
         const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
-        const std::uint64_t base = (std::uint64_t(round - 1) * std::uint64_t(w) * std::uint64_t(h) + pixel) *
-                                   std::uint64_t(round_spp);
+        const int first = round_first(pc.rounds), count = round_count(pc.rounds);
+        const std::uint64_t base = pixel * (std::uint64_t(1) << 20) + std::uint64_t(first);
         const detail::LookupMemo::Scope memo;
-        sample_stream(x, y, max_spp + (round - 1) * round_spp, round_spp, detail::RngDomain::sample_rounds, base, ps,
-                      clocks.local());
-        samples.local() += std::uint64_t(round_spp);
+        sample_stream(x, y, first, count, detail::RngDomain::sample_rounds, base, ps, clocks.local());
+        samples.local() += std::uint64_t(count);
         put_pixel(x, y, ps);
-        counts[out_pixel(x, y)].finite = ps.finite;
+        pc.finite = ps.finite;
+        ++pc.rounds;
+    };
+    // Each pixel's largest difference to its four neighbours in the frame so
+    // far (mean channel), and its RMS over the region: where the variance
+    // lives (edges, highlights, fireflies), for the probes and the rounds.
+    auto neighbour_difference = [&](std::vector<float>& diff) {
+        const auto& img = *frame.layers[std::size_t(Layer::combined)];
+        auto lum = [&](int x, int y) {
+            const std::size_t o = out_index(x, y);
+            return (double(img.rgb[o]) + img.rgb[o + 1] + img.rgb[o + 2]) / 3.0;
+        };
+        diff.assign(std::size_t(rw) * rh, 0.0f);
+        double sum2 = 0.0;
+        for (int y = region.y0; y < region.y1; ++y)
+            for (int x = region.x0; x < region.x1; ++x) {
+                const double v = lum(x, y);
+                double d = 0.0;
+                if (x > region.x0) d = std::max(d, std::abs(v - lum(x - 1, y)));
+                if (x + 1 < region.x1) d = std::max(d, std::abs(v - lum(x + 1, y)));
+                if (y > region.y0) d = std::max(d, std::abs(v - lum(x, y - 1)));
+                if (y + 1 < region.y1) d = std::max(d, std::abs(v - lum(x, y + 1)));
+                if (!std::isfinite(d)) d = 0.0;
+                diff[out_pixel(x, y)] = float(d);
+                sum2 += d * d;
+            }
+        return std::sqrt(sum2 / std::max(1.0, double(rw) * double(rh)));
     };
     // The noise term of the error estimate: at probe pixels
     // (error_estimate.hpp) a second, independent estimate with the same
@@ -287,26 +324,8 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     };
     std::vector<Probe> probes;
     auto pick_probes = [&] {
-        const auto& img = *frame.layers[std::size_t(Layer::combined)];
-        auto lum = [&](int x, int y) {
-            const std::size_t o = out_index(x, y);
-            return (double(img.rgb[o]) + img.rgb[o + 1] + img.rgb[o + 2]) / 3.0;
-        };
-        std::vector<float> diff(std::size_t(rw) * rh, 0.0f);
-        double sum2 = 0.0;
-        for (int y = region.y0; y < region.y1; ++y)
-            for (int x = region.x0; x < region.x1; ++x) {
-                const double v = lum(x, y);
-                double d = 0.0;
-                if (x > region.x0) d = std::max(d, std::abs(v - lum(x - 1, y)));
-                if (x + 1 < region.x1) d = std::max(d, std::abs(v - lum(x + 1, y)));
-                if (y > region.y0) d = std::max(d, std::abs(v - lum(x, y - 1)));
-                if (y + 1 < region.y1) d = std::max(d, std::abs(v - lum(x, y + 1)));
-                if (!std::isfinite(d)) d = 0.0;
-                diff[out_pixel(x, y)] = float(d);
-                sum2 += d * d;
-            }
-        const double d_rms = std::sqrt(sum2 / std::max(1.0, double(rw) * double(rh)));
+        std::vector<float> diff;
+        const double d_rms = neighbour_difference(diff);
         // A small region is probed whole (its estimate would rest on a handful of pixels).
         const bool all = double(rw) * double(rh) < 64.0 * detail::kProbeEvery;
         for (int y = region.y0; y < region.y1; ++y)
@@ -323,12 +342,12 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         const std::uint64_t base = pixel << 24;
         int first = 0, count = spp;
         if (batch == 1) first = spp, count = max_spp - spp;
-        else if (batch >= 2) first = max_spp + (batch - 2) * round_spp, count = round_spp;
+        else if (batch >= 2) first = round_first(batch - 2), count = round_count(batch - 2);
         const detail::LookupMemo::Scope memo;
         sample_stream(pr.x, pr.y, (1 << 20) + first, count, detail::RngDomain::error_probes, base + std::uint64_t(first),
                       pr.b, clock);
     };
-    auto update_probe = [&](Probe& pr, int rounds_taken) {
+    auto update_probe = [&](Probe& pr) {
         detail::ComponentClock& clock = clocks.local();
         const PixelCount& pc = counts[out_pixel(pr.x, pr.y)];
         if (pr.batches == 0) {
@@ -336,7 +355,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
             if (pc.refined) probe_batch(pr, 1, clock);
             pr.batches = 2;
         }
-        for (; pr.batches < 2 + (rounds_taken - 1); ++pr.batches) probe_batch(pr, pr.batches, clock);
+        for (; pr.batches < 2 + pc.rounds; ++pr.batches) probe_batch(pr, pr.batches, clock);
         pr.valid = pc.finite > 0 && pr.b.finite > 0;
         if (!pr.valid) return;
         const std::size_t o = out_index(pr.x, pr.y);
@@ -345,11 +364,11 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         const glm::dvec3 d = glm::dvec3(img.rgb[o], img.rgb[o + 1], img.rgb[o + 2]) - glm::dvec3(bm);
         pr.d2 = (d.x * d.x + d.y * d.y + d.z * d.z) / 3.0;
     };
-    auto estimate_noise = [&](int rounds_taken) {
+    auto estimate_noise = [&]() {
         oneapi::tbb::parallel_for(std::size_t(0), probes.size(), [&](std::size_t i) {
             reporter.check_cancel();
             detail::enable_flush_to_zero();
-            update_probe(probes[i], rounds_taken);
+            update_probe(probes[i]);
         });
         double sum = 0.0, weights = 0.0; // in probe order: the same whatever the thread count
         std::uint64_t n = 0;
@@ -377,7 +396,7 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     const double photon_map_error = detail::photon_map_error(frame, maps.data(), options.record_caches);
     auto assess = [&] {
         const auto tn = Clock::now();
-        detail::run_in_arena(options.threads, [&] { frame.error.noise = estimate_noise(frame.rounds); });
+        detail::run_in_arena(options.threads, [&] { frame.error.noise = estimate_noise(); });
         frame.error.photon_map = photon_map_error;
         frame.error.rmse = std::hypot(frame.error.noise, frame.error.photon_map);
         return std::chrono::duration<double>(Clock::now() - tn).count();
@@ -407,15 +426,33 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
                 break;
             }
             const auto tr = Clock::now();
-            const int round = frame.rounds++;
+            ++frame.rounds;
+            // A round samples the tenth of the pixels whose difference to their
+            // neighbours, squared over their samples (a proxy of the variance
+            // of their mean), is largest: a function of the frame so far, so
+            // the same rounds pick the same pixels whatever the thread count.
+            std::vector<float> diff;
+            neighbour_difference(diff);
+            for (int y = region.y0; y < region.y1; ++y)
+                for (int x = region.x0; x < region.x1; ++x) {
+                    float& d = diff[out_pixel(x, y)];
+                    d = d * d / float(std::max(1, counts[out_pixel(x, y)].finite));
+                }
+            std::vector<float> sorted = diff;
+            auto q = sorted.begin() + std::ptrdiff_t(sorted.size() * 9 / 10);
+            std::nth_element(sorted.begin(), q, sorted.end());
+            const float threshold = *q;
+            const bool everywhere = !(threshold > 0.0f);
             detail::run_in_arena(options.threads, [&] {
                 for_tiles(region, [&](int, int x0, int y0, int x1, int y1) {
                     for (int y = y0; y < y1; ++y)
-                        for (int x = x0; x < x1; ++x) round_pixel(round, x, y);
+                        for (int x = x0; x < x1; ++x)
+                            if (everywhere || diff[out_pixel(x, y)] >= threshold) round_pixel(x, y);
                 }, false);
             });
             error_seconds += assess();
-            last_round = std::chrono::duration<double>(Clock::now() - tr).count();
+            // The next round doubles its pixels' samples: predicted at twice this one.
+            last_round = 2.0 * std::chrono::duration<double>(Clock::now() - tr).count();
         }
     }
     reporter.finish();
