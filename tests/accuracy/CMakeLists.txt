@@ -5,6 +5,7 @@ find_package(GTest REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_executable(accuracy_tests
+  test_dielectric_base.cpp
   test_diffuse_furnace.cpp
   test_glossy_highlight.cpp
   test_media.cpp

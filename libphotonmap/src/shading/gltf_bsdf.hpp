@@ -60,6 +60,12 @@ public:
 
     // f |cos_i| for the non-delta lobes; wi world, unit. 0 below the surface.
     glm::vec3 eval_diffuse(const glm::vec3& wi) const;
+    // The diffuse lobe's incident-angle factor (1 - A(mu)) / (1 - A_avg) for
+    // light arriving along the direction this BSDF was made with (wo = -dir
+    // is then the incident direction): what a photon stored here carries on
+    // top of its flux, so that albedo().d / pi times a density estimate is
+    // the lobe's reflected radiance (1 for a plain Lambert base).
+    float diffuse_arrival_factor() const { return m_base_o * m_base_norm; }
     glm::vec3 eval_glossy(const glm::vec3& wi) const;
     // Density of sample_specular on a glossy lobe (solid angle).
     float pdf_glossy(const glm::vec3& wi) const;
