@@ -65,6 +65,7 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
     static std::atomic<std::uint64_t> next_id{1};
     m_id = next_id.fetch_add(1, std::memory_order_relaxed);
     m_bsdf.multiple_scattering = maps.settings.energy_compensation;
+    m_bsdf.transport = Transport::radiance; // camera and gather paths; the photons carry flux
     for (std::size_t i = 0; i < scene.lights.size(); ++i)
         if (scene.lights[i].type == LightType::area) m_light_of_mesh[scene.lights[i].mesh] = int(i);
 }
