@@ -32,6 +32,15 @@ public:
     using Error::Error;
 };
 
+// The scene's images would decode to more than LoadOptions::max_texture_bytes
+// (textures with their mip levels, and the environment image); where().element
+// names the image ("images[3]", or the environment's element). Thrown before
+// the image is decoded.
+class TextureBudgetError : public SceneError {
+public:
+    using SceneError::SceneError;
+};
+
 // A setting is out of its documented range or unknown. field() names it (a
 // settings field such as "spp", a JSON key, or "" when no one field is at fault).
 class SettingsError : public Error {

@@ -46,6 +46,12 @@ struct LoadOptions {
     // Limits of the JSON text, checked by one scan before it is parsed
     // (JsonLimitError past them). photonmapd passes its --max-json-* flags.
     JsonLimits json;
+    // Bytes the scene's decoded images may hold: the textures' mip pyramids
+    // (RGBA floats, one per image and colour space) and the environment
+    // image. Each image is checked from its header before it is decoded; past
+    // the budget the load throws TextureBudgetError naming it. 0: no budget.
+    // photonmapd passes its --max-texture-bytes.
+    std::size_t max_texture_bytes = 0;
 };
 
 class Scene {
@@ -74,7 +80,8 @@ public:
     Camera camera(std::size_t index = 0) const;
     const std::vector<Material>& materials() const;
     const std::vector<Light>& lights() const;
-    // The decoded textures (one per glTF texture and colour space), with their users.
+    // The textures (one per glTF texture and colour space; those naming the
+    // same image in the same colour space share its decoded pyramid), with their users.
     const std::vector<TextureInfo>& textures() const;
     const Effects& effects() const;
     const Bounds& bounds() const;

@@ -16,10 +16,29 @@ bool starts_with(std::span<const unsigned char> b, const char* sig, std::size_t 
     return b.size() >= at + n && std::memcmp(b.data() + at, sig, n) == 0;
 }
 
-// Signature, IHDR first with sane fields, chunks up to IEND.
+// The most deflate can expand: a stream of repeated bytes costs at least two
+// bits per 258-byte match (1032:1), plus block and zlib headers.
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+constexpr std::uint64_t kDeflateSlack = 1024;
+
+int png_channels(int colour_type) {
+    switch (colour_type) {
+    case 0: return 1;
+    case 2: return 3;
+    case 3: return 1;
+    case 4: return 2;
+    default: return 4;
+    }
+}
+
+// Signature, IHDR first with sane fields, chunks up to IEND; and image data
+// (IDAT) that can hold the rows the header declares: a header claiming 8192
+// rows over a few hundred bytes of data is refused here, before a decoder
+// allocates for the declared size.
 void check_png(std::span<const unsigned char> b, ImageCheck& out) {
     std::size_t at = 8;
     bool first = true;
+    std::uint64_t declared_w = 0, declared_h = 0, row_bytes = 0, idat = 0;
     while (true) {
         if (b.size() - at < 12) {
             out.truncated = true;
@@ -55,8 +74,21 @@ void check_png(std::span<const unsigned char> b, ImageCheck& out) {
                 return;
             }
             first = false;
+            declared_w = width;
+            declared_h = height;
+            row_bytes = 1 + (declared_w * std::uint64_t(png_channels(color)) * std::uint64_t(depth) + 7) / 8;
         }
-        if (std::memcmp(type.data(), "IEND", 4) == 0) return;
+        if (std::memcmp(type.data(), "IDAT", 4) == 0) idat += length;
+        if (std::memcmp(type.data(), "IEND", 4) == 0) {
+            // Interlaced rows are no fewer bytes in all than plain ones (less
+            // one filter byte per pass row, which the slack covers).
+            const std::uint64_t raw = declared_h * row_bytes;
+            if (raw > idat * kMaxDeflateRatio + kDeflateSlack)
+                out.problem = "PNG declares " + std::to_string(declared_w) + "x" + std::to_string(declared_h) + " pixels (" +
+                              std::to_string(raw) + " bytes of rows) but holds " + std::to_string(idat) +
+                              " bytes of image data, which cannot expand to that many";
+            return;
+        }
         at += 12 + length;
     }
 }

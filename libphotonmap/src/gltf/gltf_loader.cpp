@@ -106,8 +106,9 @@ glm::mat4 local_transform(const tinygltf::Node& node, const std::string& where) 
 
 class Builder {
 public:
-    Builder(const tinygltf::Model& model, const PreparedGltf& prepared, SceneData& out)
-        : m_model(model), m_out(out), m_textures(model, prepared.images, prepared.image_mime, out) {}
+    Builder(const tinygltf::Model& model, const PreparedGltf& prepared, SceneData& out, std::size_t max_texture_bytes)
+        : m_model(model), m_out(out),
+          m_textures(model, prepared.images, prepared.image_mime, out, max_texture_bytes) {}
 
     void run() {
         check_extensions();
@@ -567,7 +568,9 @@ std::unique_ptr<SceneData> load_gltf(ParsedGltf parsed, const LoadOptions& optio
     data->source = source;
     data->warnings = std::move(prepared.warnings);
     try {
-        Builder(model, prepared, *data).run();
+        Builder(model, prepared, *data, options.max_texture_bytes).run();
+    } catch (const TextureBudgetError& e) {
+        throw TextureBudgetError(source + ": " + e.what(), ErrorLocation{source, e.where().element});
     } catch (const SceneError& e) {
         throw SceneError(source + ": " + e.what(), ErrorLocation{source, e.where().element});
     }

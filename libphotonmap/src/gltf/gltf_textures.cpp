@@ -6,6 +6,9 @@
 
 #include <stb_image.h>
 
+#include <photonmap/error.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -64,44 +67,64 @@ std::string image_format(const std::vector<unsigned char>& b) {
     return "image";
 }
 
-std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int& w, int& h, int& channels, int& bits,
-                              std::string& why) {
+// The size the header declares, without decoding; false (with `why`) when
+// the bytes are no image stb_image reads.
+bool read_header(const std::vector<unsigned char>& bytes, int& w, int& h, int& channels, int& bits, std::string& why) {
     if (bytes.empty()) {
         why = "no image data";
-        return {};
+        return false;
     }
     if (bytes.size() > std::size_t(INT32_MAX)) {
         why = "image data larger than 2 GiB";
-        return {};
+        return false;
     }
     const int len = int(bytes.size());
     int comp = 0;
-    if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp)) {
+    if (!stbi_info_from_memory(bytes.data(), len, &w, &h, &comp) || w <= 0 || h <= 0) {
         why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
-        return {};
+        return false;
     }
     channels = comp;
     bits = stbi_is_16_bit_from_memory(bytes.data(), len) ? 16 : 8;
-    if (w <= 0 || h <= 0 || (long long)w * h > kMaxTexels) {
-        why = std::to_string(w) + "x" + std::to_string(h) + " texels is more than the limit of " +
-              std::to_string(kMaxTexels);
-        return {};
+    return true;
+}
+
+// Bytes of the mip pyramid Texture builds over w x h RGBA float texels.
+std::size_t pyramid_bytes(long long w, long long h) {
+    std::size_t n = 0;
+    while (true) {
+        n += std::size_t(w) * std::size_t(h) * sizeof(glm::vec4);
+        if (w <= 1 && h <= 1) return n;
+        w = std::max(1ll, w / 2);
+        h = std::max(1ll, h / 2);
     }
-    std::vector<glm::vec4> out(std::size_t(w) * std::size_t(h));
+}
+
+std::string mib(std::size_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
+
+// RGBA in [0, 1], w x h; empty with `why` set when stb_image fails. The
+// texels are allocated only once the decoder has succeeded (a header that
+// lies about its size fails in the decoder, not here).
+std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int bits, int w, int h, std::string& why) {
+    const int len = int(bytes.size());
+    int dw = 0, dh = 0, comp = 0;
+    std::vector<glm::vec4> out;
     if (bits == 16) {
-        std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(bytes.data(), len, &w, &h, &comp, 4));
-        if (!px) {
+        std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(bytes.data(), len, &dw, &dh, &comp, 4));
+        if (!px || dw != w || dh != h) {
             why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
             return {};
         }
+        out.resize(std::size_t(w) * std::size_t(h));
         for (std::size_t i = 0; i < out.size(); ++i)
             for (int c = 0; c < 4; ++c) out[i][c] = float(px.get()[4 * i + std::size_t(c)]) / 65535.0f;
     } else {
-        std::unique_ptr<stbi_uc, StbFree> px(stbi_load_from_memory(bytes.data(), len, &w, &h, &comp, 4));
-        if (!px) {
+        std::unique_ptr<stbi_uc, StbFree> px(stbi_load_from_memory(bytes.data(), len, &dw, &dh, &comp, 4));
+        if (!px || dw != w || dh != h) {
             why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
             return {};
         }
+        out.resize(std::size_t(w) * std::size_t(h));
         for (std::size_t i = 0; i < out.size(); ++i)
             for (int c = 0; c < 4; ++c) out[i][c] = float(px.get()[4 * i + std::size_t(c)]) / 255.0f;
     }
@@ -126,8 +149,57 @@ void widen_nominal_for_textures(Material& m, const MaterialTextures& t) {
 }
 
 GltfTextures::GltfTextures(const tinygltf::Model& model, const std::vector<std::vector<unsigned char>>& images,
-                           const std::vector<std::string>& mime, SceneData& out)
-    : m_model(model), m_images(images), m_mime(mime), m_out(out) {}
+                           const std::vector<std::string>& mime, SceneData& out, std::size_t max_bytes)
+    : m_model(model), m_images(images), m_mime(mime), m_out(out), m_max_bytes(max_bytes) {}
+
+std::shared_ptr<const std::vector<TextureLevel>> GltfTextures::pyramid(int source, bool srgb, const std::string& iw,
+                                                                       TextureInfo& info, std::string& why) {
+    const auto key = std::make_pair(source, srgb);
+    if (const auto it = m_pyramids.find(key); it != m_pyramids.end()) {
+        info = it->second.info;
+        why = it->second.why;
+        return it->second.levels;
+    }
+    Built& built = m_pyramids[key];
+    const std::vector<unsigned char>& bytes = m_images[std::size_t(source)];
+    int w = 0, h = 0, channels = 4, bits = 8;
+    if (!read_header(bytes, w, h, channels, bits, built.why)) {
+        why = built.why;
+        return nullptr;
+    }
+    built.info.gltf_image = source;
+    built.info.width = w;
+    built.info.height = h;
+    built.info.format = image_format(bytes);
+    built.info.bits = bits;
+    built.info.channels = channels;
+    info = built.info;
+    // The budget first, from the header alone: nothing is decoded past it.
+    const std::size_t cost = pyramid_bytes(w, h);
+    if (m_max_bytes > 0 && cost > m_max_bytes - std::min(m_used, m_max_bytes)) {
+        m_pyramids.erase(key);
+        const std::string image = "images[" + std::to_string(source) + "]";
+        throw TextureBudgetError(iw + ": " + std::to_string(w) + "x" + std::to_string(h) + " texels decode to " +
+                                     mib(cost) + " with their mip levels" +
+                                     (m_used > 0 ? " (after " + mib(m_used) + " of other textures)" : "") +
+                                     ", over the scene's texture budget of " + mib(m_max_bytes),
+                                 ErrorLocation{"", image});
+    }
+    if ((long long)w * h > kMaxTexels) {
+        built.why = std::to_string(w) + "x" + std::to_string(h) + " texels is more than the limit of " +
+                    std::to_string(kMaxTexels);
+        why = built.why;
+        return nullptr;
+    }
+    std::vector<glm::vec4> texels = decode(bytes, bits, w, h, built.why);
+    if (texels.empty()) {
+        why = built.why;
+        return nullptr;
+    }
+    built.levels = Texture::build_levels(w, h, std::move(texels), srgb);
+    m_used += cost;
+    return built.levels;
+}
 
 int GltfTextures::decoded(int texture, bool srgb, const std::string& where) {
     const auto key = std::make_pair(texture, srgb);
@@ -152,22 +224,15 @@ int GltfTextures::decoded(int texture, bool srgb, const std::string& where) {
         m_out.warnings.push_back(iw + ": " + type + " is not decoded (PNG and JPEG are); factor only");
         return -1;
     }
-    int w = 0, h = 0, channels = 4, bits = 8;
+    TextureInfo info;
     std::string why;
-    std::vector<glm::vec4> texels = decode(m_images[std::size_t(source)], w, h, channels, bits, why);
-    if (texels.empty()) {
+    const std::shared_ptr<const std::vector<TextureLevel>> levels = pyramid(source, srgb, iw, info, why);
+    if (!levels) {
         m_out.warnings.push_back(iw + ": " + why + "; factor only");
         return -1;
     }
-    m_out.textures.emplace_back(w, h, std::move(texels), srgb, sampler_of(m_model, tex.sampler));
-    TextureInfo info;
+    m_out.textures.emplace_back(levels, sampler_of(m_model, tex.sampler));
     info.gltf_texture = texture;
-    info.gltf_image = source;
-    info.width = w;
-    info.height = h;
-    info.format = image_format(m_images[std::size_t(source)]);
-    info.bits = bits;
-    info.channels = channels;
     info.srgb = srgb;
     m_out.texture_info.push_back(std::move(info));
     slot = int(m_out.textures.size() - 1);

@@ -27,6 +27,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <system_error>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -198,11 +201,38 @@ private:
     std::size_t m_pos = 0;
 };
 
-// The RGB (or "<layer>.RGB") channels of an open EXR as floats.
-Image read_rgb(Imf::InputFile& file, const std::string& layer, const std::string& name) {
+// How far each EXR compression can expand its data, at most (generous
+// bounds: zlib's is 1032:1; RLE stores a run of up to 128 bytes in 2).
+double max_expansion(Imf::Compression c) {
+    switch (c) {
+    case Imf::NO_COMPRESSION: return 1.0;
+    case Imf::RLE_COMPRESSION: return 64.0;
+    case Imf::ZIPS_COMPRESSION:
+    case Imf::ZIP_COMPRESSION: return 1040.0;
+    case Imf::PXR24_COMPRESSION: return 1400.0;
+    case Imf::B44_COMPRESSION:
+    case Imf::B44A_COMPRESSION: return 32.0;
+    default: return 8192.0; // PIZ, DWAA, DWAB and later ones
+    }
+}
+
+// The RGB (or "<layer>.RGB") channels of an open EXR as floats. `available`:
+// the file's size in bytes; the data window the header declares must fit in
+// what that many bytes can expand to, and in `max_bytes` (0: no budget),
+// before the image is allocated.
+Image read_rgb(Imf::InputFile& file, const std::string& layer, const std::string& name, std::uint64_t available,
+               std::size_t max_bytes) {
     const Imath::Box2i dw = file.header().dataWindow();
     const long long lw = (long long)dw.max.x - dw.min.x + 1, lh = (long long)dw.max.y - dw.min.y + 1;
     if (lw <= 0 || lh <= 0 || lw * lh > (1LL << 28)) throw ImageError(name + ": unsupported EXR size");
+    double pixel_bytes = 0.0;
+    for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c)
+        pixel_bytes += c.channel().type == Imf::HALF ? 2.0 : 4.0;
+    const double raw = double(lw) * double(lh) * pixel_bytes;
+    if (raw > double(available) * max_expansion(file.header().compression()) + double(1 << 20))
+        throw ImageError(name + ": the header declares " + std::to_string(lw) + "x" + std::to_string(lh) +
+                         " pixels, more than its " + std::to_string(available) + " bytes can hold");
+    detail::check_image_budget(lw, lh, max_bytes, name);
     const int w = int(lw), h = int(lh);
     Image img(w, h);
     Imf::FrameBuffer fb;
@@ -248,7 +278,9 @@ void write_exr(const Frame& frame, const std::filesystem::path& path, const ExrO
 Image read_exr(const std::filesystem::path& path, const std::string& layer) {
     try {
         Imf::InputFile file(path.string().c_str());
-        return read_rgb(file, layer, path.string());
+        std::error_code ec;
+        const std::uintmax_t size = std::filesystem::file_size(path, ec);
+        return read_rgb(file, layer, path.string(), ec ? std::uint64_t(-1) : std::uint64_t(size), 0);
     } catch (const ImageError&) {
         throw;
     } catch (const std::exception& e) {
@@ -258,12 +290,12 @@ Image read_exr(const std::filesystem::path& path, const std::string& layer) {
 
 namespace detail {
 
-Image decode_exr(std::span<const unsigned char> bytes, const std::string& name) {
+Image decode_exr(std::span<const unsigned char> bytes, const std::string& name, std::size_t max_bytes) {
     try {
         MemoryIStream stream(bytes);
         Imf::InputFile file(stream);
-        return read_rgb(file, "", name);
-    } catch (const ImageError&) {
+        return read_rgb(file, "", name, bytes.size(), max_bytes);
+    } catch (const Error&) { // ImageError, TextureBudgetError
         throw;
     } catch (const std::exception& e) {
         throw ImageError(name + ": " + e.what());

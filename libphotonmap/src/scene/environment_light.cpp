@@ -24,8 +24,9 @@ std::string describe(const glm::vec3& v) {
 }
 
 // element: where the environment was named (the glTF's extras member, or the load options).
+// max_bytes: what the texture budget leaves for the image (0: no budget).
 std::shared_ptr<const EnvironmentMap> make_map(const Environment& env, const std::string& source,
-                                               const std::string& element) {
+                                               const std::string& element, std::size_t max_bytes) {
     for (int c = 0; c < 3; ++c)
         if (!std::isfinite(env.radiance[c]) || env.radiance[c] < 0.0f)
             throw SceneError(source + ": environment radiance must be finite and >= 0, got " + describe(env.radiance),
@@ -34,7 +35,10 @@ std::shared_ptr<const EnvironmentMap> make_map(const Environment& env, const std
     const std::string name = env.image_file.empty() ? source + " (embedded environment image)" : env.image_file.string();
     try {
         const std::vector<unsigned char> bytes = env.image_file.empty() ? env.image_bytes : read_file(env.image_file);
-        return std::make_shared<const EnvironmentMap>(decode_hdr_image(bytes, name), env.radiance, name);
+        return std::make_shared<const EnvironmentMap>(decode_hdr_image(bytes, name, max_bytes), env.radiance, name);
+    } catch (const TextureBudgetError& e) {
+        throw TextureBudgetError(std::string("environment image ") + e.what() + " (" + element + ")",
+                                 ErrorLocation{source, element});
     } catch (const ImageError& e) {
         throw SceneError(std::string("environment image ") + e.what() + " (" + element + ")", ErrorLocation{source, element});
     }
@@ -44,9 +48,17 @@ std::shared_ptr<const EnvironmentMap> make_map(const Environment& env, const std
 
 void attach_environment(SceneData& d, const LoadOptions& options) {
     d.allow_default_light = options.default_light;
-    if (options.environment) d.environment = make_map(*options.environment, options.source_name, "LoadOptions::environment");
+    // The environment image shares the texture budget with the textures
+    // decoded before it (a spent budget leaves it one byte: any image fails).
+    std::size_t max_bytes = 0;
+    if (options.max_texture_bytes > 0) {
+        const std::size_t used = texture_bytes(d.textures);
+        max_bytes = used < options.max_texture_bytes ? options.max_texture_bytes - used : 1;
+    }
+    if (options.environment)
+        d.environment = make_map(*options.environment, options.source_name, "LoadOptions::environment", max_bytes);
     else if (d.gltf_environment)
-        d.environment = make_map(*d.gltf_environment, options.source_name, d.gltf_environment_element);
+        d.environment = make_map(*d.gltf_environment, options.source_name, d.gltf_environment_element, max_bytes);
 }
 
 void add_environment_light(SceneData& d) {

@@ -197,7 +197,7 @@ void finalize_scene(SceneData& d) {
         d.bytes += m.positions.size() * sizeof(glm::vec3) + m.normals.size() * sizeof(glm::vec3) +
                    m.indices.size() * sizeof(std::uint32_t) + (m.uv0.size() + m.uv1.size()) * sizeof(glm::vec2) +
                    (m.colors.size() + m.tangents.size()) * sizeof(glm::vec4);
-    for (const Texture& t : d.textures) d.bytes += t.bytes();
+    d.bytes += texture_bytes(d.textures);
     if (d.environment) d.bytes += d.environment->bytes();
     d.effects = analyse_effects(d);
 }
@@ -231,6 +231,8 @@ std::shared_ptr<const Scene> finish_load(const LoadOptions& options, Load load) 
         return std::make_shared<const Scene>(std::move(data));
     } catch (const SceneError& e) {
         if (!e.where().file.empty()) throw;
+        if (dynamic_cast<const TextureBudgetError*>(&e))
+            throw TextureBudgetError(e.what(), ErrorLocation{options.source_name, e.where().element});
         throw SceneError(e.what(), ErrorLocation{options.source_name, e.where().element});
     }
 }

@@ -65,19 +65,38 @@ int wrap(int i, int n, Wrap mode) {
 
 } // namespace
 
-Texture::Texture(int width, int height, std::vector<glm::vec4> rgba, bool srgb, const TextureSampler& sampler)
-    : m_sampler(sampler) {
+std::shared_ptr<const std::vector<TextureLevel>> Texture::build_levels(int width, int height,
+                                                                      std::vector<glm::vec4> rgba, bool srgb) {
     if (srgb)
         for (glm::vec4& t : rgba)
             for (int c = 0; c < 3; ++c) t[c] = srgb_to_linear(t[c]);
-    m_levels.push_back(TextureLevel{width, height, std::move(rgba)});
+    auto levels = std::make_shared<std::vector<TextureLevel>>();
+    levels->push_back(TextureLevel{width, height, std::move(rgba)});
     // The whole pyramid is built even without mip-mapping: mean() uses its top.
-    while (m_levels.back().width > 1 || m_levels.back().height > 1) m_levels.push_back(downsample(m_levels.back()));
+    while (levels->back().width > 1 || levels->back().height > 1) levels->push_back(downsample(levels->back()));
+    return levels;
 }
+
+Texture::Texture(int width, int height, std::vector<glm::vec4> rgba, bool srgb, const TextureSampler& sampler)
+    : m_levels(build_levels(width, height, std::move(rgba), srgb)), m_sampler(sampler) {}
+
+Texture::Texture(std::shared_ptr<const std::vector<TextureLevel>> levels, const TextureSampler& sampler)
+    : m_levels(std::move(levels)), m_sampler(sampler) {}
 
 std::size_t Texture::bytes() const {
     std::size_t n = 0;
-    for (const TextureLevel& l : m_levels) n += l.texels.size() * sizeof(glm::vec4);
+    for (const TextureLevel& l : *m_levels) n += l.texels.size() * sizeof(glm::vec4);
+    return n;
+}
+
+std::size_t texture_bytes(const std::vector<Texture>& textures) {
+    std::size_t n = 0;
+    std::vector<const void*> seen;
+    for (const Texture& t : textures) {
+        if (std::find(seen.begin(), seen.end(), t.pyramid_id()) != seen.end()) continue;
+        seen.push_back(t.pyramid_id());
+        n += t.bytes();
+    }
     return n;
 }
 
@@ -112,17 +131,17 @@ glm::vec4 Texture::sample(glm::vec2 uv, float lod) const {
     const bool minified = lod > 0.0f;
     if (!minified || !m_sampler.mipmaps) {
         const bool use_nearest = minified ? m_sampler.nearest_min : m_sampler.nearest_mag;
-        return use_nearest ? nearest(m_levels.front(), uv) : bilinear(m_levels.front(), uv);
+        return use_nearest ? nearest(m_levels->front(), uv) : bilinear(m_levels->front(), uv);
     }
     // Trilinear between the two levels around lod (nearest within a level when asked).
-    const float top = float(m_levels.size() - 1);
+    const float top = float(m_levels->size() - 1);
     const float l = std::min(lod, top);
     const int l0 = int(std::floor(l));
     const int l1 = std::min(l0 + 1, int(top));
     const float t = l - float(l0);
     auto at = [&](int level) {
-        return m_sampler.nearest_min ? nearest(m_levels[std::size_t(level)], uv)
-                                     : bilinear(m_levels[std::size_t(level)], uv);
+        return m_sampler.nearest_min ? nearest((*m_levels)[std::size_t(level)], uv)
+                                     : bilinear((*m_levels)[std::size_t(level)], uv);
     };
     const glm::vec4 a = at(l0);
     return t > 0.0f && l1 != l0 ? a * (1.0f - t) + at(l1) * t : a;

@@ -12,6 +12,7 @@
 #include <glm/vec4.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pm::detail {
@@ -34,25 +35,37 @@ class Texture {
 public:
     // `rgba` holds width*height texels in [0, 1]; `srgb` converts RGB to linear.
     Texture(int width, int height, std::vector<glm::vec4> rgba, bool srgb, const TextureSampler& sampler);
+    // A pyramid build_levels made, shared with other textures of the same
+    // image and colour space (each with its own sampler).
+    Texture(std::shared_ptr<const std::vector<TextureLevel>> levels, const TextureSampler& sampler);
+    // The mip pyramid of `rgba` (width*height texels in [0, 1]; `srgb`
+    // converts RGB to linear), down to 1 x 1.
+    static std::shared_ptr<const std::vector<TextureLevel>> build_levels(int width, int height,
+                                                                         std::vector<glm::vec4> rgba, bool srgb);
 
     // Filtered value at uv; `lod` = log2 of the footprint in level-0 texels
     // (0 or less: the finest level).
     glm::vec4 sample(glm::vec2 uv, float lod) const;
     // Mean over the whole image (the top of the pyramid).
-    glm::vec4 mean() const { return m_levels.back().texels.front(); }
-    int width() const { return m_levels.front().width; }
-    int height() const { return m_levels.front().height; }
+    glm::vec4 mean() const { return m_levels->back().texels.front(); }
+    int width() const { return m_levels->front().width; }
+    int height() const { return m_levels->front().height; }
     const TextureSampler& sampler() const { return m_sampler; }
+    // Bytes of the pyramid (shared ones too: texture_bytes() counts each once).
     std::size_t bytes() const;
+    const void* pyramid_id() const { return m_levels.get(); }
 
 private:
     glm::vec4 fetch(const TextureLevel& level, int x, int y) const;
     glm::vec4 bilinear(const TextureLevel& level, glm::vec2 uv) const;
     glm::vec4 nearest(const TextureLevel& level, glm::vec2 uv) const;
 
-    std::vector<TextureLevel> m_levels;
+    std::shared_ptr<const std::vector<TextureLevel>> m_levels;
     TextureSampler m_sampler;
 };
+
+// Bytes of the textures' pyramids, each shared pyramid once.
+std::size_t texture_bytes(const std::vector<Texture>& textures);
 
 float srgb_to_linear(float c);
 
