@@ -108,7 +108,7 @@ int run(pmd::ServiceConfig config) {
         return t;
     };
     cache_options.free_memory = [] { return available_memory_bytes(); };
-    MapCache cache(cache_options, make_scene_builder(scenes, metrics, {}), metrics);
+    MapCache cache(cache_options, make_scene_builder(scenes, metrics, {}, config.limits.max_texture_bytes), metrics);
     RenderQueue renders(config.render_threads, config.queue_length);
 
     metrics.add_gauge("photonmap_cache_bytes", "Bytes of scenes and photon maps held in memory",

@@ -120,8 +120,9 @@ private:
 } // namespace
 
 pm::LoadOptions upload_options(const std::string& source_name, const SceneLighting& lighting,
-                               const pm::JsonLimits& json) {
+                               const pm::JsonLimits& json, std::size_t max_texture_bytes) {
     pm::LoadOptions options;
+    options.max_texture_bytes = max_texture_bytes;
     apply(lighting, options);
     options.allow_external_files = false;
     options.source_name = source_name;
@@ -130,12 +131,13 @@ pm::LoadOptions upload_options(const std::string& source_name, const SceneLighti
 }
 
 std::shared_ptr<const pm::Scene> load_upload(std::span<const unsigned char> bytes, const std::string& source_name,
-                                             const SceneLighting& lighting) {
-    return pm::Scene::load_from_memory(bytes, upload_options(source_name, lighting));
+                                             const SceneLighting& lighting, std::size_t max_texture_bytes) {
+    return pm::Scene::load_from_memory(bytes, upload_options(source_name, lighting, {}, max_texture_bytes));
 }
 
-BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::ThreadSettings threads) {
-    return [&store, &metrics, threads](const std::string& id, std::shared_ptr<const pm::Scene> scene,
+BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::ThreadSettings threads,
+                                 std::size_t max_texture_bytes) {
+    return [&store, &metrics, threads, max_texture_bytes](const std::string& id, std::shared_ptr<const pm::Scene> scene,
                                        BuildContext& ctx) -> AssetsPtr {
         const auto t_start = Clock::now();
         const std::optional<StoredScene> stored = store.get(id);
@@ -149,7 +151,7 @@ BuildFunction make_scene_builder(SceneStore& store, Metrics& metrics, pm::Thread
             const auto t0 = Clock::now();
             const std::vector<unsigned char> bytes = store.read_bytes(id);
             if (ctx.cancel_token().is_cancelled()) throw pm::Cancelled();
-            scene = load_upload(bytes, id, stored->lighting);
+            scene = load_upload(bytes, id, stored->lighting, max_texture_bytes);
             rec.timings.push_back({"scene load + BVH", seconds_since(t0)});
         }
         const PhaseWeights weights(*scene, stored->photon_settings, loading);

@@ -69,6 +69,9 @@ std::string usage_text() {
   --max-wait-seconds S     longest a frame waits for a build before 503 (default 60)
   --max-path-frames N      most frames in a camera path (default 10000)
   --max-triangles N        most triangles of a scene after instancing (default 2000000; more: 422)
+  --max-texture-bytes N    most bytes a scene's decoded images may take (textures with their mip levels,
+                           and the environment image), checked from each image's header before it is
+                           decoded (default 512M; more: 422 naming the image)
   --max-json-depth N       deepest JSON nesting of an upload or path (default 128; deeper: 422/400)
   --max-json-values N      most JSON values of an upload or path (default 1000000; more: 422/400)
   --max-waiting-frames N   frames waiting for a build at once; more answer 503 at once (default 32)
@@ -115,6 +118,7 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--max-wait-seconds", [&](auto& f, auto& v) { c.limits.max_wait_seconds = parse_seconds(f, v); }},
         {"--max-path-frames", [&](auto& f, auto& v) { c.limits.max_path_frames = int(parse_int(f, v, 1, 1'000'000)); }},
         {"--max-triangles", [&](auto& f, auto& v) { c.limits.max_triangles = std::uint64_t(parse_int(f, v, 1, 1ll << 25)); }},
+        {"--max-texture-bytes", [&](auto& f, auto& v) { c.limits.max_texture_bytes = parse_bytes(f, v); }},
         {"--max-json-depth", [&](auto& f, auto& v) { c.limits.json.max_depth = std::size_t(parse_int(f, v, 1, 100000)); }},
         {"--max-json-values", [&](auto& f, auto& v) { c.limits.json.max_values = std::size_t(parse_int(f, v, 1, 1ll << 32)); }},
         {"--max-waiting-frames", [&](auto& f, auto& v) { c.limits.max_waiting_frames = int(parse_int(f, v, 0, 100000)); }},

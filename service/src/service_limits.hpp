@@ -22,6 +22,10 @@ struct Limits {
     std::uint64_t max_triangles = 2'000'000;
     // --max-json-depth, --max-json-values (uploads, paths): checked by pm::scan_json before any parse.
     pm::JsonLimits json{128, 1'000'000};
+    // --max-texture-bytes: a scene's decoded images (texture pyramids and the
+    // environment image), checked from their headers before decoding; far
+    // under the cache budget, so that one small GLB cannot fill it.
+    std::size_t max_texture_bytes = std::size_t(512) << 20;
     int max_waiting_frames = 32;                           // --max-waiting-frames: frames waiting for a build at once
     // Budgets on the predicted cost of work (request_cost.hpp); 0 derives
     // them: the cache budget, 5x and 1x the request timeout.

@@ -53,7 +53,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
     // Refuse what would cost too much to parse or to load (JSON shape,
     // triangles after instancing) before the library builds anything; the
     // input read here is what loads below (its JSON is parsed once).
-    const pm::LoadOptions options = upload_options("upload", lighting, limits.json);
+    const pm::LoadOptions options = upload_options("upload", lighting, limits.json, limits.max_texture_bytes);
     const auto input = std::make_shared<pm::GltfInput>(read_upload(bytes, type, options, limits));
     const bool is_glb = input->is_glb();
     const std::string id = scene_id(bytes, settings, lighting_key(lighting));
@@ -77,6 +77,8 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
             throw ApiError(503, "busy", std::string(e.what()) + "; retry later", {{"Retry-After", "2"}});
         } catch (const pm::Cancelled&) {
             throw ApiError(503, "not_ready", "the server is shutting down", {{"Retry-After", "1"}});
+        } catch (const pm::TextureBudgetError& e) {
+            throw ApiError(422, "invalid_scene", std::string(e.what()) + " (--max-texture-bytes)");
         } catch (const pm::SceneError& e) {
             // curl or the viewer sent a .gltf whose buffers or images are files beside it.
             if (!is_glb && names_external_files(bytes))
