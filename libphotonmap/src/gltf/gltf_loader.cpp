@@ -521,6 +521,13 @@ private:
         if (!std::isfinite(intensity) || intensity < 0.0f || !std::isfinite(color.x + color.y + color.z) ||
             color.x < 0.0f || color.y < 0.0f || color.z < 0.0f)
             fail(path, lw + ": colour and intensity must be finite and non-negative");
+        // Past this, photon powers and pixel sums overflow to +Inf (a float
+        // holds 3.4e38): refused rather than clamped, as a typo's exponent.
+        constexpr float kMaxIntensity = 1e15f;
+        const float peak = intensity * std::max({color.x, color.y, color.z, 1.0f});
+        if (!(peak <= kMaxIntensity))
+            fail(path + ".intensity", lw + " (" + path + ".intensity): intensity " + std::to_string(double(intensity)) +
+                                          " (times the colour) is more than 1e15; its light would overflow");
         light.intensity = color * intensity;
         light.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
         const glm::vec3 dir(world * glm::vec4(0, 0, -1, 0));
