@@ -10,7 +10,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <set>
+#include <string_view>
+#include <vector>
 
 namespace pmd {
 
@@ -166,12 +169,54 @@ pm::PhotonSettings parse_photon_query(const QueryParams& query, const Limits& li
     return s;
 }
 
+namespace {
+
+// The code points of a well-formed UTF-8 string (no overlong forms, no
+// surrogates, at most U+10FFFF); nullopt for anything else.
+std::optional<std::vector<char32_t>> decode_utf8(std::string_view s) {
+    std::vector<char32_t> out;
+    for (std::size_t i = 0; i < s.size();) {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        int n = 0;
+        char32_t cp = 0, min = 0;
+        if (c < 0x80) { cp = c; n = 0; }
+        else if ((c & 0xE0) == 0xC0) { cp = c & 0x1F; n = 1; min = 0x80; }
+        else if ((c & 0xF0) == 0xE0) { cp = c & 0x0F; n = 2; min = 0x800; }
+        else if ((c & 0xF8) == 0xF0) { cp = c & 0x07; n = 3; min = 0x10000; }
+        else return std::nullopt;
+        if (i + std::size_t(n) + 1 > s.size()) return std::nullopt;
+        for (int k = 1; k <= n; ++k) {
+            const unsigned char d = static_cast<unsigned char>(s[i + std::size_t(k)]);
+            if ((d & 0xC0) != 0x80) return std::nullopt;
+            cp = (cp << 6) | (d & 0x3F);
+        }
+        if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return std::nullopt;
+        out.push_back(cp);
+        i += std::size_t(n) + 1;
+    }
+    return out;
+}
+
+// Code points a name must not hold: C0 and C1 controls (NEL is U+0085), line
+// and paragraph separators, and the bidirectional marks, embeddings,
+// overrides and isolates that make a name display as another.
+bool forbidden_in_name(char32_t c) {
+    return c < 0x20 || (c >= 0x7F && c <= 0x9F) || c == 0x061C || c == 0x200E || c == 0x200F ||
+           (c >= 0x2028 && c <= 0x202E) || (c >= 0x2066 && c <= 0x2069) || c == 0xFEFF;
+}
+
+} // namespace
+
 std::string parse_scene_name(const QueryParams& query) {
     for (const auto& [key, value] : query) {
         if (key != "name") continue;
         if (value.size() > 200) throw QueryError(key, "name: longer than 200 bytes");
-        for (const unsigned char c : value)
-            if (c < 0x20 || c == 0x7f) throw QueryError(key, "name: control characters are not allowed");
+        const std::optional<std::vector<char32_t>> points = decode_utf8(value);
+        if (!points) throw QueryError(key, "name: not valid UTF-8");
+        for (const char32_t c : *points)
+            if (forbidden_in_name(c))
+                throw QueryError(key, "name: control characters, line separators and bidirectional "
+                                      "overrides are not allowed");
         return value;
     }
     return "";
