@@ -10,6 +10,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -38,10 +41,82 @@ extern "C" int accept(int fd, struct sockaddr* addr, socklen_t* len) {
 // request line or header byte by byte into a string that grows until '\n'
 // (a 1 GB line is 1 GB of memory), and Linux keeps delivering data after
 // shutdown(SHUT_RD). The pool counts head bytes and can make reads end.
+//
+// It also never reads past the request being parsed. httplib 0.11 makes a
+// new stream (with an empty read buffer) for each request of a connection, so
+// whatever its 4 KiB reads took beyond the request was lost: of pipelined
+// requests only the first was answered. So the head is read up to its blank
+// line and no further (a peek finds it), and a body with a Content-Length no
+// further than its length; the next request stays in the socket.
+namespace {
+
+// unbounded: not a connection thread, or between a head and its routing (no
+// read happens there), or a chunked body (whose end only httplib's parser sees).
+enum class ReadPhase { unbounded, head, body };
+
+struct ReadState {
+    bool connection = false; // a connection of the pool is served on this thread
+    ReadPhase phase = ReadPhase::unbounded;
+    int newline = 0;           // head: 1 after '\n', 2 after "\n\r" (a blank line ends the head)
+    std::uint64_t body_left = 0;
+};
+
+thread_local ReadState t_read;
+
+// Bytes of buf[0, n) up to and including the end of the head, or n.
+std::size_t head_end(const char* buf, std::size_t n, int& newline, bool& ended) {
+    for (std::size_t i = 0; i < n; ++i) {
+        const char c = buf[i];
+        if (c == '\n') {
+            if (newline >= 1) {
+                ended = true;
+                newline = 0;
+                return i + 1;
+            }
+            newline = 1;
+        } else if (c == '\r' && newline == 1) {
+            newline = 2;
+        } else if (c != '\r') {
+            newline = 0;
+        }
+    }
+    return n;
+}
+
+} // namespace
+
 extern "C" ssize_t recv(int fd, void* buf, size_t n, int flags) {
     if (!pmd::ConnectionPool::may_read()) return 0;
-    const ssize_t r = ::recvfrom(fd, buf, n, flags, nullptr, nullptr);
-    if (r > 0 && !(flags & MSG_PEEK)) pmd::ConnectionPool::received(std::size_t(r));
+    ReadState& st = t_read;
+    if ((flags & MSG_PEEK) || st.phase == ReadPhase::unbounded) {
+        const ssize_t r = ::recvfrom(fd, buf, n, flags, nullptr, nullptr);
+        if (r > 0 && !(flags & MSG_PEEK)) pmd::ConnectionPool::received(std::size_t(r));
+        return r;
+    }
+    if (st.phase == ReadPhase::body) {
+        if (st.body_left == 0) return 0; // httplib asks for no more than the length; never past it
+        n = std::size_t(std::min<std::uint64_t>(n, st.body_left));
+        const ssize_t r = ::recvfrom(fd, buf, n, flags, nullptr, nullptr);
+        if (r > 0) {
+            st.body_left -= std::uint64_t(r);
+            if (st.body_left == 0) st.phase = ReadPhase::head;
+        }
+        return r;
+    }
+    // The head: peek, then take up to the blank line that ends it.
+    const ssize_t peeked = ::recvfrom(fd, buf, n, flags | MSG_PEEK, nullptr, nullptr);
+    if (peeked <= 0) return peeked;
+    int newline = st.newline;
+    bool ended = false;
+    const std::size_t take = head_end(static_cast<const char*>(buf), std::size_t(peeked), newline, ended);
+    const ssize_t r = ::recvfrom(fd, buf, take, flags, nullptr, nullptr);
+    if (r > 0) {
+        pmd::ConnectionPool::received(std::size_t(r));
+        if (std::size_t(r) == take) {
+            st.newline = newline;
+            if (ended) st.phase = ReadPhase::unbounded; // pre_route sets the body's length
+        }
+    }
     return r;
 }
 
@@ -56,7 +131,11 @@ public:
     void enqueue(std::function<void()> fn) override {
         const int fd = t_accepted >= 0 ? ::dup(t_accepted) : -1;
         t_accepted = -1;
-        m_pool->submit(fd, std::move(fn));
+        m_pool->submit(fd, [fn = std::move(fn)] {
+            t_read = ReadState{true, ReadPhase::head};
+            fn();
+            t_read = ReadState{};
+        });
     }
     void shutdown() override { m_pool->shutdown(); }
 
@@ -66,6 +145,18 @@ private:
 
 // The tenant the current request's token named, for handle() on the same thread.
 thread_local std::string t_tenant;
+thread_local bool t_operator = false;
+// Body bytes this thread's request reserved of the global in-flight budget.
+thread_local std::size_t t_body_reserved = 0;
+
+// Equal strings, compared in time that depends on their lengths only.
+bool same_secret(const std::string& a, const std::string& b) {
+    unsigned char diff = a.size() == b.size() ? 0 : 1;
+    const std::size_t n = std::max(a.size(), b.size());
+    for (std::size_t i = 0; i < n; ++i)
+        diff |= static_cast<unsigned char>((i < a.size() ? a[i] : 0) ^ (i < b.size() ? b[i] : 0));
+    return diff == 0;
+}
 
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -93,6 +184,28 @@ std::optional<std::uint64_t> parse_length(const std::string& v) {
 
 bool is_chunked(const httplib::Request& req) {
     return lower(req.get_header_value("Transfer-Encoding")) == "chunked";
+}
+
+// RFC 9112: a field name is a token (no whitespace before the colon), and a
+// request whose framing could be read two ways is answered 400 and the
+// connection closed. "Transfer-Encoding : chunked" would otherwise be an
+// unknown header to us and chunked to a proxy in front; of two
+// Transfer-Encoding headers, which one counts is anyone's guess.
+std::optional<Refusal> check_header_names(const httplib::Request& req) {
+    for (const auto& [name, value] : req.headers) {
+        const bool token = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+            return c > 0x20 && c < 0x7f && c != ':' && c != '"' && c != '(' && c != ')' && c != ',' && c != '/' &&
+                   c != ';' && c != '<' && c != '=' && c != '>' && c != '?' && c != '@' && c != '[' &&
+                   c != '\\' && c != ']' && c != '{' && c != '}';
+        });
+        if (!token)
+            return Refusal{400, "bad_request",
+                           "malformed header name '" + name.substr(0, 60) +
+                               "' (no whitespace is allowed between a header's name and its colon)"};
+    }
+    if (req.get_header_value_count("Transfer-Encoding") > 1)
+        return Refusal{400, "bad_request", "Transfer-Encoding given more than once"};
+    return std::nullopt;
 }
 
 // Checks what frames the body before any of it is read, so that a request the
@@ -141,6 +254,26 @@ bool body_follows(const httplib::Request& req) {
     return n && *n > 0;
 }
 
+// The reads of the body (recv above): up to its Content-Length, then the next
+// head. A chunked body's end is known only to httplib's parser: reads are not
+// bounded and the connection closes after the response (a request pipelined
+// behind it would be lost otherwise).
+void frame_reads(const httplib::Request& req) {
+    ReadState& st = t_read;
+    if (!st.connection) return;
+    st.newline = 0;
+    const auto n = parse_length(req.get_header_value("Content-Length"));
+    if (req.has_header("Transfer-Encoding")) {
+        st.phase = ReadPhase::unbounded;
+        ConnectionPool::close_after_response();
+    } else if (n && *n > 0 && has_body_method(req.method)) {
+        st.phase = ReadPhase::body;
+        st.body_left = *n;
+    } else {
+        st.phase = ReadPhase::head;
+    }
+}
+
 // The rest of the request body stays unread: the connection ends after this
 // response, and the response says so.
 void close_after(httplib::Response& res) {
@@ -182,6 +315,22 @@ struct HttpServer::Impl {
     const Router& router;
     httplib::Server server;
     std::shared_ptr<ConnectionPool> pool;
+    std::atomic<std::size_t> bodies_in_flight{0};
+
+    // Reserves `n` body bytes of the global budget for this thread's request.
+    bool reserve_body(std::size_t n) {
+        std::size_t cur = bodies_in_flight.load();
+        do {
+            if (n > options.max_bodies_in_flight - std::min(cur, options.max_bodies_in_flight)) return false;
+        } while (!bodies_in_flight.compare_exchange_weak(cur, cur + n));
+        t_body_reserved = n;
+        return true;
+    }
+    void release_body() {
+        if (t_body_reserved == 0) return;
+        bodies_in_flight.fetch_sub(t_body_reserved);
+        t_body_reserved = 0;
+    }
 
     Impl(HttpServerOptions o, const Router& r) : options(std::move(o)), router(r) {}
 
@@ -196,6 +345,7 @@ struct HttpServer::Impl {
         for (const auto& [k, v] : req.headers) r.headers.emplace(lower(k), v);
         r.body = body;
         r.tenant = t_tenant;
+        r.operator_access = t_operator;
         return r;
     }
 
@@ -235,6 +385,7 @@ struct HttpServer::Impl {
                 close_after(res);
                 std::string().swap(body);
                 malloc_trim(0);
+                release_body();
                 if (too_large)
                     write_error(res, 413, "payload_too_large",
                                 "request body exceeds the limit of " + std::to_string(limit) +
@@ -253,6 +404,8 @@ struct HttpServer::Impl {
             std::string().swap(body);
             malloc_trim(0);
         }
+        std::string().swap(body);
+        release_body();
     }
 
     bool origin_allowed(const std::string& origin) const {
@@ -272,7 +425,15 @@ struct HttpServer::Impl {
     // Runs when the request head is complete and before any body byte is read.
     httplib::Server::HandlerResponse pre_route(const httplib::Request& creq, httplib::Response& res) {
         ConnectionPool::request_started();
+        release_body(); // a reservation a request before left (it never reached its handler)
+        frame_reads(creq);
+        if (creq.has_header("Transfer-Encoding")) close_after(res);
         t_tenant.clear();
+        t_operator = false;
+        if (const auto r = check_header_names(creq)) {
+            close_after(res); // whatever follows cannot be framed with certainty
+            return refuse(creq, res, *r);
+        }
         // httplib parsed Range into the (non-const) request it owns; only our
         // copy of it here is const.
         auto& req = const_cast<httplib::Request&>(creq);
@@ -304,10 +465,23 @@ struct HttpServer::Impl {
             return httplib::Server::HandlerResponse::Handled;
         }
 
-        if (options.authenticate && api && req.path != "/healthz") {
-            const std::string auth = req.get_header_value("Authorization");
+        const std::string auth = req.get_header_value("Authorization");
+        const std::string bearer = auth.size() > 7 && lower(auth.substr(0, 7)) == "bearer " ? auth.substr(7) : "";
+        t_operator = !options.metrics_token.empty() && !bearer.empty() && same_secret(bearer, options.metrics_token);
+        if (req.path == "/metrics" && !t_operator) {
+            // Global counters are the operator's: open only on a server
+            // without tokens of any kind.
+            if (!options.metrics_token.empty() || options.authenticate) {
+                if (bearer.empty())
+                    return refuse(req, res, {401, "unauthorized", "/metrics needs the operator's token (--metrics-token)",
+                                             {{"WWW-Authenticate", "Bearer realm=\"photonmapd\""}}});
+                return refuse(req, res, {403, "forbidden",
+                                         "/metrics needs the operator's token (--metrics-token); a tenant's token "
+                                         "does not read it"});
+            }
+        } else if (options.authenticate && api && req.path != "/healthz" && req.path != "/metrics") {
             std::optional<std::string> tenant;
-            if (auth.size() > 7 && lower(auth.substr(0, 7)) == "bearer ") tenant = options.authenticate(auth.substr(7));
+            if (!bearer.empty()) tenant = options.authenticate(bearer);
             if (!tenant)
                 return refuse(req, res, {401, "unauthorized",
                                          auth.empty() ? "this server needs a token: send Authorization: Bearer TOKEN"
@@ -317,6 +491,19 @@ struct HttpServer::Impl {
         }
 
         if (const auto r = check_framing(req, options.max_body_bytes)) return refuse(req, res, *r);
+        // The body's bytes are reserved before any is read: when the budget
+        // is spent, the answer comes at once, not after the body.
+        if (options.max_bodies_in_flight > 0 && body_follows(req)) {
+            std::size_t need = options.max_body_bytes > 0 ? options.max_body_bytes : options.max_bodies_in_flight;
+            if (const auto n = parse_length(req.get_header_value("Content-Length"));
+                n && !req.has_header("Content-Encoding"))
+                need = std::size_t(std::min<std::uint64_t>(*n, need));
+            if (!reserve_body(need))
+                return refuse(req, res, {503, "busy",
+                                         "the server is reading as many request bodies as it may at once "
+                                         "(--max-body-bytes-in-flight); retry later",
+                                         {{"Retry-After", "1"}}});
+        }
         return httplib::Server::HandlerResponse::Unhandled;
     }
 
@@ -337,8 +524,16 @@ struct HttpServer::Impl {
         server.set_keep_alive_timeout(options.keep_alive_timeout_s);
         server.set_keep_alive_max_count(1000);
         server.set_tcp_nodelay(true);
+        // httplib's default sets SO_REUSEPORT, with which a second server on
+        // the same port binds too and the kernel splits the connections
+        // between them. SO_REUSEADDR alone: restarts still bind at once.
+        server.set_socket_options([](int sock) {
+            int yes = 1;
+            ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+        });
         server.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
             ConnectionPool::response_written();
+            release_body();
             if (options.access_log)
                 options.access_log(log_escape(req.method, 16), log_escape(req.path), res.status, res.body.size());
         });
@@ -399,9 +594,13 @@ HttpServer::~HttpServer() { stop(); }
 int HttpServer::bind() {
     const HttpServerOptions& o = m_impl->options;
     int port = o.port;
+    errno = 0;
     if (port == 0) port = m_impl->server.bind_to_any_port(o.host);
     else if (!m_impl->server.bind_to_port(o.host, port)) port = -1;
-    if (port <= 0) throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port));
+    const int err = errno;
+    if (port <= 0)
+        throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                                 (err ? std::string(": ") + std::strerror(err) : std::string()));
     return port;
 }
 

@@ -11,7 +11,10 @@
 // Content-Encoding, form/multipart types); the body read through httplib's
 // content receiver, stopping at the limit (after decompression for gzip);
 // Range ignored on API responses and limited to one range on static files;
-// bearer-token authentication before the body; CORS; an escaped access log.
+// bearer-token authentication before the body; CORS; an escaped access log;
+// a global budget of body bytes in flight, reserved before a body is read;
+// header names checked as RFC 9112 tokens and one Transfer-Encoding at most;
+// no SO_REUSEPORT (a second server on the port fails to bind).
 #include "connection_pool.hpp"
 #include "http_types.hpp"
 #include "router.hpp"
@@ -30,6 +33,15 @@ struct HttpServerOptions {
     int port = 0;                        // 0: any free port
     int threads = 128;                   // connections served at once (ConnectionPool)
     std::size_t max_body_bytes = 0;      // 0: unlimited (after decompression)
+    // Bytes of request bodies being read or handled at once, over all
+    // connections: each body reserves its Content-Length (chunked or encoded
+    // ones max_body_bytes) before any of it is read; past it, 503 at once.
+    // 0: no global budget.
+    std::size_t max_bodies_in_flight = 0;
+    // The operator's bearer token: /metrics needs it (and /healthz shows its
+    // details only with it). Empty: /metrics is open when `authenticate` is
+    // not set, refused to every tenant token when it is.
+    std::string metrics_token;
     double io_timeout_s = 120.0;         // socket read and write timeouts (each recv/send)
     double head_timeout_s = 10.0;        // request line + headers, whole
     int keep_alive_timeout_s = 5;

@@ -22,6 +22,7 @@ struct HttpRequest {
     std::string_view body;                         // valid for the duration of the handler
     std::map<std::string, std::string> path_params; // filled by the router: {id} -> value
     std::string tenant;                            // who the bearer token names ("" without --auth-tokens)
+    bool operator_access = false;                  // the bearer token is the operator's (--metrics-token)
 
     // Header value or "" when absent; `name` in lower case.
     std::string header(const std::string& name) const {

@@ -144,6 +144,8 @@ int run(pmd::ServiceConfig config) {
     http.port = config.port;
     http.threads = config.http_threads;
     http.max_body_bytes = config.limits.max_body_bytes;
+    http.max_bodies_in_flight = config.max_bodies_in_flight;
+    http.metrics_token = config.metrics_token;
     http.io_timeout_s = config.request_timeout;
     http.keep_alive_timeout_s = config.keep_alive_timeout;
     http.head_timeout_s = config.head_timeout;

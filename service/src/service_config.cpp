@@ -63,6 +63,9 @@ std::string usage_text() {
                            waiting longest for its request head is closed to make room
   --queue-length N         frames waiting for a render worker before 429 (default 16)
   --max-body-bytes N       largest upload after Content-Encoding, e.g. 256M (default 64M; larger: 413)
+  --max-body-bytes-in-flight N  request body bytes read or handled at once over all connections; each
+                           body reserves its Content-Length (chunked or compressed: --max-body-bytes)
+                           before it is read, and past this answers 503 at once (default 256M; 0: none)
   --max-pixels N           largest width x height (default 4194304 = 2048 x 2048)
   --max-spp N              most samples per pixel (default 1024)
   --max-photons N          most global or caustic photons per scene (default 50000000)
@@ -88,6 +91,10 @@ std::string usage_text() {
   --head-timeout S         a request line + headers must arrive within S seconds (default 10)
   --cors-origin ORIGIN     allow cross-origin requests from ORIGIN (repeatable; * = any)
   --auth-tokens FILE       require Authorization: Bearer TOKEN; FILE has one "TOKEN TENANT" per line
+  --metrics-token TOKEN    the operator's bearer token: /metrics needs it (tenants' tokens get 403), and
+                           /healthz shows its details only with it (default: /metrics is open on a
+                           server without --auth-tokens, refused to tenants on one with them)
+  --metrics-token-file F   the same token read from file F (its first line; a mounted Secret)
   --quota-scenes N         scenes a tenant may store (default 1000; more: 429)
   --quota-bytes N          upload bytes a tenant may store, e.g. 4G (default 4G; more: 429)
   --quota-builds N         builds a tenant may have queued or running (default 8; more: 429)
@@ -132,6 +139,22 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--head-timeout", [&](auto& f, auto& v) { c.head_timeout = parse_seconds(f, v); }},
         {"--cors-origin", [&](auto&, auto& v) { c.cors_origins.push_back(v); }},
         {"--auth-tokens", [&](auto&, auto& v) { c.auth_tokens = v; }},
+        {"--metrics-token", [&](auto& f, auto& v) {
+             if (v.size() < 16) throw UsageError(f + ": a token of at least 16 characters");
+             c.metrics_token = v;
+         }},
+        {"--metrics-token-file", [&](auto& f, auto& v) {
+             std::FILE* in = std::fopen(v.c_str(), "r");
+             if (!in) throw UsageError(f + ": cannot read " + v);
+             char line[512] = {};
+             const bool got = std::fgets(line, sizeof line, in) != nullptr;
+             std::fclose(in);
+             std::string token = got ? line : "";
+             while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back()))) token.pop_back();
+             if (token.size() < 16) throw UsageError(f + ": " + v + " must hold a token of at least 16 characters");
+             c.metrics_token = token;
+         }},
+        {"--max-body-bytes-in-flight", [&](auto& f, auto& v) { c.max_bodies_in_flight = parse_bytes(f, v); }},
         {"--quota-scenes", [&](auto& f, auto& v) { c.quotas.scenes = std::size_t(parse_int(f, v, 0, 1ll << 40)); }},
         {"--quota-bytes", [&](auto& f, auto& v) { c.quotas.bytes = parse_bytes(f, v); }},
         {"--quota-builds", [&](auto& f, auto& v) { c.quotas.builds = std::size_t(parse_int(f, v, 0, 1ll << 20)); }},

@@ -27,6 +27,10 @@ struct ServiceConfig {
     double head_timeout = 10.0;                    // seconds for a request line + headers, whole
     std::vector<std::string> cors_origins;         // --cors-origin (repeatable; "*": any origin)
     std::filesystem::path auth_tokens;             // --auth-tokens FILE; empty: no authentication
+    std::string metrics_token;                     // --metrics-token: the operator's token for /metrics
+    // --max-body-bytes-in-flight: request bodies read or handled at once,
+    // over all connections (each reserves its length before it is read).
+    std::size_t max_bodies_in_flight = std::size_t(256) << 20;
     TenantQuotas quotas;                           // --quota-* (per tenant; one tenant without tokens)
     bool log_requests = true;
     // Behind a scene-hashing proxy the replica taking an upload (POST
