@@ -22,6 +22,8 @@ spec:
       labels:
         app.kubernetes.io/name: photonmapd
       annotations:
+        # Scraped by the job in monitoring.yaml, which sends the operator's
+        # token: /metrics answers 401/403 without it (--metrics-token-file).
         prometheus.io/scrape: "true"
         prometheus.io/port: "8080"
         prometheus.io/path: /metrics
@@ -51,6 +53,8 @@ spec:
             # The router hashes uploads all alike; the scene's owner builds.
             - --no-build-on-upload
             - --drain-seconds=25
+            # The operator's token for /metrics (the Secret in monitoring.yaml).
+            - --metrics-token-file=/etc/photonmap/metrics/token
             - --quiet
           ports:
             - name: http
@@ -87,10 +91,17 @@ spec:
           volumeMounts:
             - name: data
               mountPath: /var/lib/photonmap
+            - name: metrics-token
+              mountPath: /etc/photonmap/metrics
+              readOnly: true
       volumes:
         - name: data
           persistentVolumeClaim:
             claimName: photonmap-data
+        - name: metrics-token
+          secret:
+            secretName: photonmap-metrics
+            defaultMode: 0440
 ---
 # Headless: stable DNS names photonmapd-N.photonmapd.<namespace>.svc for the router.
 apiVersion: v1

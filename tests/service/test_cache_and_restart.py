@@ -36,7 +36,7 @@ def test_budget_for_one_scene_evicts_the_older_one(start_server, cornell_bytes, 
     t = threading.Thread(target=lambda: slow.update(r=srv.get(f"/v1/scenes/{a}/frame", params=SLOW_FRAME)))
     t.start()
     deadline = time.monotonic() + 30
-    while srv.get("/healthz").json()["renders_running"] < 1:
+    while srv.metric("photonmap_renders_running") < 1:
         assert time.monotonic() < deadline and t.is_alive(), "the slow frame never started"
         time.sleep(0.01)
     b = srv.upload(cornell_bytes, params_b).json()["id"]

@@ -41,6 +41,8 @@ func newObject(apiVersion, kind string) (interface{}, error) {
 		return &corev1.Service{}, nil
 	case "v1/ConfigMap":
 		return &corev1.ConfigMap{}, nil
+	case "v1/Secret":
+		return &corev1.Secret{}, nil
 	case "apps/v1/StatefulSet":
 		return &appsv1.StatefulSet{}, nil
 	case "apps/v1/Deployment":
@@ -199,6 +201,31 @@ func TestPhotonmapdStatefulSet(t *testing.T) {
 	}
 	if len(ss.Spec.VolumeClaimTemplates) != 0 {
 		t.Error("volumeClaimTemplates give each replica its own store; the store must be shared")
+	}
+	// /metrics needs the operator's token: photonmapd reads it from the
+	// mounted Secret, and the scrape job sends the same Secret's token.
+	tokenFile := flagValue(c.Args, "--metrics-token-file")
+	if tokenFile == "" {
+		t.Error("photonmapd runs without --metrics-token-file: /metrics would be refused to the scrape")
+	}
+	mounted := ""
+	for _, m := range c.VolumeMounts {
+		if tokenFile != "" && strings.HasPrefix(tokenFile, m.MountPath+"/") {
+			mounted = m.Name
+		}
+	}
+	secretName := ""
+	for _, v := range spec.Volumes {
+		if v.Name == mounted && v.Secret != nil {
+			secretName = v.Secret.SecretName
+		}
+	}
+	if secretName == "" || find[corev1.Secret](docs, secretName) == nil {
+		t.Errorf("--metrics-token-file %q is not in a mounted Secret of the manifests", tokenFile)
+	}
+	scrape := find[corev1.ConfigMap](docs, "photonmapd-scrape")
+	if scrape == nil || !strings.Contains(scrape.Data["photonmapd-scrape.yaml"], "credentials_file: /etc/prometheus/secrets/"+secretName+"/") {
+		t.Errorf("no scrape job sending the token of Secret %q", secretName)
 	}
 	svc := find[corev1.Service](docs, ss.Spec.ServiceName)
 	if svc == nil || svc.Spec.ClusterIP != "None" {
