@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <chrono>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <fstream>
 #include <random>
 #include <stdexcept>
@@ -195,7 +196,8 @@ void SceneStore::unavailable(const std::error_code& ec, std::size_t bytes) {
 
 void SceneStore::wrote_ok() { m_write_problem.clear(); }
 
-bool SceneStore::put(const StoredScene& scene, std::span<const unsigned char> bytes) {
+bool SceneStore::put(const StoredScene& scene, std::span<const unsigned char> bytes,
+                     const std::map<std::string, std::string>& attachments) {
     std::lock_guard lock(m_mutex);
     const fs::path dir = dir_of(scene.id);
     const auto known = m_index.find(scene.id);
@@ -213,6 +215,10 @@ bool SceneStore::put(const StoredScene& scene, std::span<const unsigned char> by
     if (ec) fail(ec);
     if ((ec = write_file(tmp / "scene.bin", bytes.data(), bytes.size()))) fail(ec);
     if ((ec = write_file(tmp / "scene.json", meta.data(), meta.size()))) fail(ec);
+    for (const auto& [name, content] : attachments) {
+        if (!plain_name(name)) throw std::invalid_argument("invalid attachment name");
+        if ((ec = write_file(tmp / "paths" / name, content.data(), content.size()))) fail(ec);
+    }
     fs::rename(tmp, dir, ec);
     if (!ec) {
         wrote_ok();
@@ -268,6 +274,13 @@ std::optional<StoredScene> SceneStore::get(const std::string& id) {
     if (!found) return std::nullopt;
     std::lock_guard lock(m_mutex);
     return m_index.emplace(id, std::move(*found)).first->second;
+}
+
+bool SceneStore::contains(const std::string& id) {
+    if (!is_valid_id(id)) return false;
+    std::error_code ec;
+    // Indexed or not (another replica's), one stat: scene.json is there.
+    return fs::exists(dir_of(id) / "scene.json", ec);
 }
 
 std::vector<StoredScene> SceneStore::list() {
@@ -359,6 +372,36 @@ bool SceneStore::write_attachment(const std::string& id, const std::string& name
 std::optional<std::string> SceneStore::read_attachment(const std::string& id, const std::string& name) {
     if (!plain_name(name) || !get(id)) return std::nullopt;
     return read_text(dir_of(id) / "paths" / name);
+}
+
+std::optional<AttachmentVersion> SceneStore::attachment_version(const std::string& id, const std::string& name) const {
+    if (!is_valid_id(id) || !plain_name(name)) return std::nullopt;
+    struct stat st {};
+    const fs::path file = m_root / id / "paths" / name;
+    if (::stat(file.c_str(), &st) != 0) return std::nullopt;
+    return AttachmentVersion{std::int64_t(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec,
+                             std::uint64_t(st.st_size)};
+}
+
+std::vector<std::pair<std::string, std::uint64_t>> SceneStore::attachments(const std::string& id) const {
+    std::vector<std::pair<std::string, std::uint64_t>> out;
+    if (!is_valid_id(id)) return out;
+    std::error_code ec;
+    for (fs::directory_iterator it(m_root / id / "paths", ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!plain_name(name)) continue; // temporaries start with '.'
+        std::error_code size_ec;
+        const std::uintmax_t size = it->file_size(size_ec);
+        if (!size_ec) out.emplace_back(name, std::uint64_t(size));
+    }
+    return out;
+}
+
+bool SceneStore::remove_attachment(const std::string& id, const std::string& name) {
+    if (!is_valid_id(id) || !plain_name(name)) return false;
+    std::lock_guard lock(m_mutex);
+    std::error_code ec;
+    return fs::remove(m_root / id / "paths" / name, ec) && !ec;
 }
 
 std::string SceneStore::write_problem() {

@@ -25,6 +25,7 @@
 #include <photonmap/settings.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -45,6 +46,13 @@ struct StoredScene {
     std::string created;           // ISO 8601 UTC
     std::string name;              // the uploader's name for it (first upload's); may be empty
     std::string corrupt;           // why scene.bin fails its content hash; empty when sound
+};
+
+// What changes when an attachment is rewritten (by this replica or another).
+struct AttachmentVersion {
+    std::int64_t mtime_ns = 0;
+    std::uint64_t size = 0;
+    bool operator==(const AttachmentVersion&) const = default;
 };
 
 // The data directory cannot be written (EROFS, ENOSPC, EDQUOT, EACCES...):
@@ -69,9 +77,17 @@ public:
 
     // Stores a scene; returns true when it wrote it (new, or a corrupt copy
     // repaired), false when a sound copy was already stored (by this replica
-    // or another). Throws StoreUnavailable.
-    bool put(const StoredScene& scene, std::span<const unsigned char> bytes);
+    // or another). Throws StoreUnavailable. `attachments` (name -> content)
+    // are written with a new scene, inside the same atomic rename: a scene
+    // directory never appears without them (the owners file); they are not
+    // written when the scene was there already.
+    bool put(const StoredScene& scene, std::span<const unsigned char> bytes,
+             const std::map<std::string, std::string>& attachments = {});
     std::optional<StoredScene> get(const std::string& id);
+    // Whether the scene is stored, at the cost of one stat and without
+    // copying its record (so an answer for a scene that exists costs the
+    // same as for one that does not).
+    bool contains(const std::string& id);
     std::vector<StoredScene> list();  // oldest first; rescans the directory
     std::size_t size() const;         // indexed now
     // The upload's bytes, verified against the id; throws StoreCorrupt on a
@@ -86,6 +102,12 @@ public:
     // and throws StoreUnavailable.
     bool write_attachment(const std::string& id, const std::string& name, const std::string& content);
     std::optional<std::string> read_attachment(const std::string& id, const std::string& name);
+    // One stat of the attachment: nullopt when it (or the scene) is absent.
+    std::optional<AttachmentVersion> attachment_version(const std::string& id, const std::string& name) const;
+    // The scene's attachments and their sizes (temporaries left out).
+    std::vector<std::pair<std::string, std::uint64_t>> attachments(const std::string& id) const;
+    // Removes one attachment; false when it was not there.
+    bool remove_attachment(const std::string& id, const std::string& name);
 
     // Why writes fail now (empty: they do not). Re-probes the directory while
     // a problem is recorded, writing as many bytes as the write that failed

@@ -98,6 +98,8 @@ std::string usage_text() {
   --quota-scenes N         scenes a tenant may store (default 1000; more: 429)
   --quota-bytes N          upload bytes a tenant may store, e.g. 4G (default 4G; more: 429)
   --quota-builds N         builds a tenant may have queued or running (default 8; more: 429)
+  --quota-paths N          camera paths a tenant may store (default 256; more: 429)
+  --quota-path-bytes N     camera path bytes a tenant may store, e.g. 64M (default 64M; more: 429)
   --quota-work-seconds S   predicted seconds of builds and frames a tenant may ask per minute
                            (default 0 = unlimited; more: 429 with Retry-After)
   --quota-frames-per-second R  frames a tenant may ask per second (default 0 = unlimited; more: 429)
@@ -155,6 +157,8 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
              c.metrics_token = token;
          }},
         {"--max-body-bytes-in-flight", [&](auto& f, auto& v) { c.max_bodies_in_flight = parse_bytes(f, v); }},
+        {"--quota-paths", [&](auto& f, auto& v) { c.quotas.paths = std::size_t(parse_int(f, v, 0, 1ll << 40)); }},
+        {"--quota-path-bytes", [&](auto& f, auto& v) { c.quotas.path_bytes = parse_bytes(f, v); }},
         {"--quota-scenes", [&](auto& f, auto& v) { c.quotas.scenes = std::size_t(parse_int(f, v, 0, 1ll << 40)); }},
         {"--quota-bytes", [&](auto& f, auto& v) { c.quotas.bytes = parse_bytes(f, v); }},
         {"--quota-builds", [&](auto& f, auto& v) { c.quotas.builds = std::size_t(parse_int(f, v, 0, 1ll << 20)); }},

@@ -8,11 +8,13 @@
 
 #include <photonmap/error.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <future>
+#include <thread>
 
 namespace pmd {
 
@@ -140,7 +142,25 @@ HttpResponse serve_frame(ServiceContext& ctx, const StoredScene& stored, const F
         ctx.tenants.take_work(tenant, predicted.cost.seconds);
     }
 
-    const MapCache::Acquired acquired = acquire_assets(ctx, stored.id, query.wait_seconds, tenant);
+    // The build shown to this tenant (tenants.hpp) is waited for like a real one.
+    double wait_s = query.wait_seconds;
+    if (const std::optional<OwnerRecord> own = ctx.tenants.record(stored.id, tenant)) {
+        const std::int64_t left = own->shown_until_ms - now_ms();
+        if (left > 0) {
+            const WaitSlot slot(ctx.config.limits.max_waiting_frames);
+            const double span = double(std::max<std::int64_t>(1, own->shown_until_ms - own->shown_from_ms));
+            if (!slot.held || double(left) > wait_s * 1000.0) {
+                const double progress = std::clamp(1.0 - double(left) / span, 0.0, 0.99);
+                char msg[160];
+                std::snprintf(msg, sizeof msg, "the photon maps of scene %s are still building (%.0f%%); retry later",
+                              stored.id.c_str(), progress * 100.0);
+                throw ApiError(503, "not_ready", msg, {{"Retry-After", progress >= 0.5 ? "1" : "2"}});
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(left));
+            wait_s = std::max(0.0, wait_s - double(left) / 1000.0);
+        }
+    }
+    const MapCache::Acquired acquired = acquire_assets(ctx, stored.id, wait_s, tenant);
     const AssetsPtr& assets = acquired.assets;
     const bool cold = assets->frames_started.fetch_add(1) == 0;
     const double predicted_s = cold ? predicted.cost.cold_seconds : predicted.cost.seconds;

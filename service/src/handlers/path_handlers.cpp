@@ -17,8 +17,9 @@ nlohmann::json path_json(const std::string& scene, const std::string& pid, const
     return {{"id", pid}, {"scene", scene}, {"frames", path.poses.size()}, {"poses", to_json(path)}};
 }
 
-std::shared_ptr<const CameraPath> require_path(ServiceContext& ctx, const std::string& scene, const std::string& pid) {
-    std::shared_ptr<const CameraPath> path = ctx.paths.get(scene, pid);
+std::shared_ptr<const CameraPath> require_path(ServiceContext& ctx, const std::string& scene,
+                                               const std::string& tenant, const std::string& pid) {
+    std::shared_ptr<const CameraPath> path = ctx.paths.get(scene, tenant, pid);
     if (!path) throw ApiError(404, "not_found", "scene " + scene + " has no path '" + pid + "'");
     return path;
 }
@@ -45,7 +46,12 @@ HttpResponse post_path(ServiceContext& ctx, const HttpRequest& req) {
     } catch (const PathError& e) {
         throw ApiError(400, "bad_request", e.what());
     }
-    const std::optional<std::string> pid = ctx.paths.put(stored.id, path);
+    // Counted in the tenant's path quotas, checked and reserved at once;
+    // posting a path it has already is free (the id is the content's hash).
+    const auto [text, path_id] = PathStore::serialize(path);
+    Tenants::Reservation quota;
+    if (!ctx.paths.has(stored.id, req.tenant, path_id)) quota = ctx.tenants.reserve_path(req.tenant, text.size());
+    const std::optional<std::string> pid = ctx.paths.put(stored.id, req.tenant, path);
     if (!pid) throw ApiError(404, "not_found", "scene " + stored.id + " was deleted");
     HttpResponse r = json_response(201, path_json(stored.id, *pid, path).dump());
     r.header("Location", "/v1/scenes/" + stored.id + "/paths/" + *pid);
@@ -54,7 +60,7 @@ HttpResponse post_path(ServiceContext& ctx, const HttpRequest& req) {
 
 HttpResponse path_frame(ServiceContext& ctx, const HttpRequest& req) {
     const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
-    const std::shared_ptr<const CameraPath> path = require_path(ctx, stored.id, req.param("pid"));
+    const std::shared_ptr<const CameraPath> path = require_path(ctx, stored.id, req.tenant, req.param("pid"));
     const std::string& text = req.param("i");
     std::size_t i = 0;
     const auto r = std::from_chars(text.data(), text.data() + text.size(), i);
@@ -74,7 +80,7 @@ void register_path_routes(Router& router, ServiceContext& ctx) {
     router.add("POST", "/v1/scenes/{id}/paths", [&ctx](const HttpRequest& req) { return post_path(ctx, req); });
     router.add("GET", "/v1/scenes/{id}/paths/{pid}", [&ctx](const HttpRequest& req) {
         const StoredScene stored = require_scene(ctx, req.param("id"), req.tenant);
-        const auto path = require_path(ctx, stored.id, req.param("pid"));
+        const auto path = require_path(ctx, stored.id, req.tenant, req.param("pid"));
         return json_response(200, path_json(stored.id, req.param("pid"), *path).dump());
     });
     router.add("GET", "/v1/scenes/{id}/paths/{pid}/frames/{i}",
