@@ -55,11 +55,6 @@ TextureSampler sampler_of(const tinygltf::Model& model, int index) {
     return s;
 }
 
-struct StbFree {
-    void operator()(void* p) const { stbi_image_free(p); }
-};
-
-// RGBA in [0, 1] from PNG/JPEG bytes, or an empty vector with `why` set.
 // What the bytes are, whatever the mimeType says (a bufferView image may have none).
 std::string image_format(const std::vector<unsigned char>& b) {
     if (b.size() >= 4 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return "PNG";
@@ -102,31 +97,34 @@ std::size_t pyramid_bytes(long long w, long long h) {
 
 std::string mib(std::size_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
 
-// RGBA in [0, 1], w x h; empty with `why` set when stb_image fails. The
-// texels are allocated only once the decoder has succeeded (a header that
-// lies about its size fails in the decoder, not here).
-std::vector<glm::vec4> decode(const std::vector<unsigned char>& bytes, int bits, int w, int h, std::string& why) {
+// stb_image's RGBA pixels (8 or 16 bits a channel), or null with `why` set
+// when it fails (a header that lies about its size fails here).
+std::shared_ptr<void> decode_pixels(const std::vector<unsigned char>& bytes, int bits, int w, int h,
+                                    std::string& why) {
     const int len = int(bytes.size());
     int dw = 0, dh = 0, comp = 0;
-    std::vector<glm::vec4> out;
+    void* px = bits == 16 ? static_cast<void*>(stbi_load_16_from_memory(bytes.data(), len, &dw, &dh, &comp, 4))
+                          : static_cast<void*>(stbi_load_from_memory(bytes.data(), len, &dw, &dh, &comp, 4));
+    std::shared_ptr<void> out(px, [](void* p) { stbi_image_free(p); });
+    if (!px || dw != w || dh != h) {
+        why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
+        return nullptr;
+    }
+    return out;
+}
+
+// RGBA in [0, 1] from the pixels, w x h: allocated only once the decoder has
+// succeeded.
+std::vector<glm::vec4> to_texels(const void* px, int bits, int w, int h) {
+    std::vector<glm::vec4> out(std::size_t(w) * std::size_t(h));
     if (bits == 16) {
-        std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(bytes.data(), len, &dw, &dh, &comp, 4));
-        if (!px || dw != w || dh != h) {
-            why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
-            return {};
-        }
-        out.resize(std::size_t(w) * std::size_t(h));
+        const auto* p = static_cast<const stbi_us*>(px);
         for (std::size_t i = 0; i < out.size(); ++i)
-            for (int c = 0; c < 4; ++c) out[i][c] = float(px.get()[4 * i + std::size_t(c)]) / 65535.0f;
+            for (int c = 0; c < 4; ++c) out[i][c] = float(p[4 * i + std::size_t(c)]) / 65535.0f;
     } else {
-        std::unique_ptr<stbi_uc, StbFree> px(stbi_load_from_memory(bytes.data(), len, &dw, &dh, &comp, 4));
-        if (!px || dw != w || dh != h) {
-            why = std::string("cannot decode: ") + (stbi_failure_reason() ? stbi_failure_reason() : "");
-            return {};
-        }
-        out.resize(std::size_t(w) * std::size_t(h));
+        const auto* p = static_cast<const stbi_uc*>(px);
         for (std::size_t i = 0; i < out.size(); ++i)
-            for (int c = 0; c < 4; ++c) out[i][c] = float(px.get()[4 * i + std::size_t(c)]) / 255.0f;
+            for (int c = 0; c < 4; ++c) out[i][c] = float(p[4 * i + std::size_t(c)]) / 255.0f;
     }
     return out;
 }
@@ -191,12 +189,14 @@ std::shared_ptr<const std::vector<TextureLevel>> GltfTextures::pyramid(int sourc
         why = built.why;
         return nullptr;
     }
-    std::vector<glm::vec4> texels = decode(bytes, bits, w, h, built.why);
-    if (texels.empty()) {
-        why = built.why;
+    // Decoded once per image: the other colour space reuses the pixels.
+    Pixels& pixels = m_pixels[source];
+    if (!pixels.data && pixels.why.empty()) pixels.data = decode_pixels(bytes, bits, w, h, pixels.why);
+    if (!pixels.data) {
+        built.why = why = pixels.why;
         return nullptr;
     }
-    built.levels = Texture::build_levels(w, h, std::move(texels), srgb);
+    built.levels = Texture::build_levels(w, h, to_texels(pixels.data.get(), bits, w, h), srgb);
     m_used += cost;
     return built.levels;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // glTF textures for the scene: each material's textureInfos (index, texCoord,
 // KHR_texture_transform, samplers) and the images they use. Each image is
-// decoded once with stb_image, and one mip pyramid is built per (image,
+// decoded once with stb_image (its pixels kept while the scene loads), and
+// one mip pyramid is built per (image,
 // colour space), shared by every glTF texture that names the image (each
 // keeps its own sampler). PNG and JPEG at 8 and 16 bits are decoded; other
 // formats (KTX2, WebP, AVIF) leave the factor alone with a warning naming the
@@ -59,6 +60,11 @@ private:
         std::string why;
     };
     std::map<std::pair<int, bool>, Built> m_pyramids; // (image, srgb)
+    struct Pixels {
+        std::shared_ptr<void> data; // stb_image's RGBA; null: not decoded (yet, or `why`)
+        std::string why;
+    };
+    std::map<int, Pixels> m_pixels; // per image, for the load's duration
 };
 
 } // namespace pm::detail
