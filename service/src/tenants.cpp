@@ -136,14 +136,15 @@ std::string Tenants::owners_text(const OwnerRecord& record) {
     return record.tenant.empty() ? std::string() : owner_line(record);
 }
 
-void Tenants::add_owner(const std::string& id, const OwnerRecord& record) {
-    if (record.tenant.empty()) return;
+bool Tenants::add_owner(const std::string& id, const OwnerRecord& record) {
+    if (record.tenant.empty()) return false;
     std::lock_guard lock(m_mutex);
     std::vector<OwnerRecord> owners = owners_locked(id);
     const auto it = std::find_if(owners.begin(), owners.end(), [&](const OwnerRecord& r) { return r.tenant == record.tenant; });
-    if (it != owners.end()) return; // an owner already: its view stays as it was
+    if (it != owners.end()) return false; // an owner already: its view stays as it was
     owners.push_back(record);
     write_owners_locked(id, owners);
+    return true;
 }
 
 bool Tenants::remove_owner(const std::string& id, const std::string& tenant) {

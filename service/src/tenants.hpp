@@ -68,8 +68,9 @@ public:
     // The tenant's record for the scene; nullopt when it does not own it
     // (and always for "", which owns everything and has no records).
     std::optional<OwnerRecord> record(const std::string& id, const std::string& tenant);
-    // Adds (or replaces) the tenant's record. Throws StoreUnavailable.
-    void add_owner(const std::string& id, const OwnerRecord& record);
+    // Adds the tenant's record unless it owns the scene already (its view
+    // then stays as it was); true when it was added. Throws StoreUnavailable.
+    bool add_owner(const std::string& id, const OwnerRecord& record);
     // The owners file of a scene stored for `record` alone (written with the
     // scene, inside its atomic rename); empty for the tenant "".
     static std::string owners_text(const OwnerRecord& record);

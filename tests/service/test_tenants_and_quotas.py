@@ -52,7 +52,8 @@ def test_tenants_see_only_their_scenes_and_share_identical_bytes(start_server, t
     assert_error(srv.request("DELETE", f"/v1/scenes/{sid}", headers=auth(TOKEN_B)), 404)
 
     b = upload(srv, cornell_bytes, TOKEN_B)  # the same bytes: stored once, now visible to both
-    assert b.status_code == 200 and b.json()["id"] == sid, b.text
+    # Answered as a fresh upload (202): nothing tells B that A holds the scene.
+    assert b.status_code == 202 and b.json()["id"] == sid, b.text
     stored = [p for p in (srv.data_dir / "scenes").iterdir() if p.is_dir() and not p.name.startswith(".")]
     assert [p.name for p in stored] == [sid]
     assert [s["id"] for s in srv.get("/v1/scenes", headers=auth(TOKEN_B)).json()["scenes"]] == [sid]

@@ -163,7 +163,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         std::map<std::string, std::string> attachments;
         if (!req.tenant.empty()) attachments.emplace("owners", Tenants::owners_text(owner));
         const bool created = ctx.scenes.put(stored, bytes, known ? std::map<std::string, std::string>{} : attachments);
-        if (created || new_for_tenant) status = 202;
+        if (created) status = 202;
         if (created) {
             ctx.metrics.scenes_uploaded.inc();
             if (known) ctx.cache.erase(id); // a failed build of the corrupt copy
@@ -187,7 +187,10 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
             owner.shown_from_ms = now_ms();
             owner.shown_until_ms = owner.shown_from_ms + shown_build_ms(ctx, *stored);
         }
-        ctx.tenants.add_owner(id, owner); // already there when the store wrote it with the scene
+        // New to this tenant: 202 as for a fresh upload (already an owner
+        // when the store wrote it with the scene, or when an identical
+        // upload of the same tenant raced this one and won).
+        if (ctx.tenants.add_owner(id, owner)) status = 202;
     }
     quota.release(); // stored and owned: usage() counts it from here
     HttpResponse r = json_response(status, resource_of(ctx, *stored, req.tenant, new_for_tenant).dump());
