@@ -467,7 +467,10 @@ struct HttpServer::Impl {
 
         const std::string auth = req.get_header_value("Authorization");
         const std::string bearer = auth.size() > 7 && lower(auth.substr(0, 7)) == "bearer " ? auth.substr(7) : "";
-        t_operator = !options.metrics_token.empty() && !bearer.empty() && same_secret(bearer, options.metrics_token);
+        // On a server without tokens of any kind everyone is the operator
+        // (as everyone may delete every scene there).
+        t_operator = (!options.metrics_token.empty() && !bearer.empty() && same_secret(bearer, options.metrics_token)) ||
+                     (options.metrics_token.empty() && !options.authenticate);
         if (req.path == "/metrics" && !t_operator) {
             // Global counters are the operator's: open only on a server
             // without tokens of any kind.
