@@ -109,7 +109,7 @@ int run(pmd::ServiceConfig config) {
         return t;
     };
     cache_options.free_memory = [] { return available_memory_bytes(); };
-    MapCache cache(cache_options, make_scene_builder(scenes, metrics, {}), metrics);
+    MapCache cache(cache_options, make_scene_builder(scenes, metrics, {}, config.limits.max_texture_bytes), metrics);
     RenderQueue renders(config.render_threads, config.queue_length);
 
     metrics.add_gauge("photonmap_cache_bytes", "Bytes of scenes and photon maps held in memory",
@@ -145,6 +145,8 @@ int run(pmd::ServiceConfig config) {
     http.port = config.port;
     http.threads = config.http_threads;
     http.max_body_bytes = config.limits.max_body_bytes;
+    http.max_bodies_in_flight = config.max_bodies_in_flight;
+    http.metrics_token = config.metrics_token;
     http.io_timeout_s = config.request_timeout;
     http.keep_alive_timeout_s = config.keep_alive_timeout;
     http.head_timeout_s = config.head_timeout;

@@ -106,8 +106,9 @@ glm::mat4 local_transform(const tinygltf::Node& node, const std::string& where) 
 
 class Builder {
 public:
-    Builder(const tinygltf::Model& model, const PreparedGltf& prepared, SceneData& out)
-        : m_model(model), m_out(out), m_textures(model, prepared.images, prepared.image_mime, out) {}
+    Builder(const tinygltf::Model& model, const PreparedGltf& prepared, SceneData& out, std::size_t max_texture_bytes)
+        : m_model(model), m_out(out),
+          m_textures(model, prepared.images, prepared.image_mime, out, max_texture_bytes) {}
 
     void run() {
         check_extensions();
@@ -520,6 +521,13 @@ private:
         if (!std::isfinite(intensity) || intensity < 0.0f || !std::isfinite(color.x + color.y + color.z) ||
             color.x < 0.0f || color.y < 0.0f || color.z < 0.0f)
             fail(path, lw + ": colour and intensity must be finite and non-negative");
+        // Past this, photon powers and pixel sums overflow to +Inf (a float
+        // holds 3.4e38): refused rather than clamped, as a typo's exponent.
+        constexpr float kMaxIntensity = 1e15f;
+        const float peak = intensity * std::max({color.x, color.y, color.z, 1.0f});
+        if (!(peak <= kMaxIntensity))
+            fail(path + ".intensity", lw + " (" + path + ".intensity): intensity " + std::to_string(double(intensity)) +
+                                          " (times the colour) is more than 1e15; its light would overflow");
         light.intensity = color * intensity;
         light.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
         const glm::vec3 dir(world * glm::vec4(0, 0, -1, 0));
@@ -567,7 +575,9 @@ std::unique_ptr<SceneData> load_gltf(ParsedGltf parsed, const LoadOptions& optio
     data->source = source;
     data->warnings = std::move(prepared.warnings);
     try {
-        Builder(model, prepared, *data).run();
+        Builder(model, prepared, *data, options.max_texture_bytes).run();
+    } catch (const TextureBudgetError& e) {
+        throw TextureBudgetError(source + ": " + e.what(), ErrorLocation{source, e.where().element});
     } catch (const SceneError& e) {
         throw SceneError(source + ": " + e.what(), ErrorLocation{source, e.where().element});
     }
