@@ -33,6 +33,7 @@ import requests
 REPO = Path(__file__).resolve().parent.parent
 SCENE = REPO / "scenes" / "cornell-glass" / "cornell-glass.gltf"
 TOKEN_A, TOKEN_B = "bench-token-tenant-a-000001", "bench-token-tenant-b-000002"
+OPERATOR = "bench-token-operator-0000003"
 
 
 def auth(token):
@@ -41,7 +42,7 @@ def auth(token):
 
 def start(binary, data, tokens, log):
     proc = subprocess.Popen([binary, "--host", "127.0.0.1", "--port", "0", "--data-dir", str(data), "--no-web",
-                             "--quiet", "--auth-tokens", str(tokens)],
+                             "--quiet", "--auth-tokens", str(tokens), "--metrics-token", OPERATOR],
                             stdout=subprocess.PIPE, stderr=log, stdin=subprocess.DEVNULL)
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline:
@@ -142,7 +143,7 @@ def main():
                 time.sleep(1.0)
             out["a_build_seconds"] = a_build
             out["a_frames_done_while_measured"] = len(a_frames_done)
-            m = requests.get(f"{url}/metrics", headers=auth(TOKEN_A), timeout=30).text
+            m = requests.get(f"{url}/metrics", headers=auth(OPERATOR), timeout=30).text
             for line in m.splitlines():
                 if line.startswith("photonmap_queued_work_seconds"):
                     out["queued_work_seconds_at_end"] = float(line.split()[-1])

@@ -15,6 +15,7 @@ from photonmapd_process import parse_metrics
 
 TOKEN_A = "token-of-tenant-a-0123456789"
 TOKEN_B = "token-of-tenant-b-9876543210"
+OPERATOR = "token-of-the-operator-55555555"
 
 
 def auth(token):
@@ -158,7 +159,7 @@ def test_one_tenants_backlog_delays_anothers_frame_by_about_one_slice(start_serv
     """Ordering, not timing: with one render worker, tenant A queues six
     costly frames; tenant B's small frame, asked after them, comes back
     before A's third (first come, first served would put it after all six)."""
-    srv = with_tokens(start_server, tmp_path, "--render-threads", "1")
+    srv = with_tokens(start_server, tmp_path, "--render-threads", "1", "--metrics-token", OPERATOR)
     a = upload(srv, cornell_bytes, SMALL_PHOTONS, TOKEN_A).json()["id"]
     b = upload(srv, cornell_bytes, {**SMALL_PHOTONS, "seed": 7}, TOKEN_B).json()["id"]
     for sid, token in ((a, TOKEN_A), (b, TOKEN_B)):
@@ -181,7 +182,7 @@ def test_one_tenants_backlog_delays_anothers_frame_by_about_one_slice(start_serv
         t.start()
     deadline = time.monotonic() + 30
     def waiting():
-        r = requests.get(f"{srv.url}/metrics", headers=auth(TOKEN_A), timeout=10)
+        r = requests.get(f"{srv.url}/metrics", headers=auth(OPERATOR), timeout=10)
         return parse_metrics(r.text).get("photonmap_render_queue_waiting", 0) if r.ok else 0
 
     while waiting() < 4:
