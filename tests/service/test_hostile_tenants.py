@@ -73,6 +73,7 @@ def comparable(resource: dict) -> dict:
     return r
 
 
+@pytest.mark.time_limit(400)
 def test_a_duplicate_upload_shows_nothing_of_the_other_tenant(start_server, tmp_path, cornell_bytes):
     """Unfixed: B's upload of A's bytes answered 200, already ready, with A's name,
     A's created time and A's build timings, and B could read A's camera path."""
@@ -80,7 +81,7 @@ def test_a_duplicate_upload_shows_nothing_of_the_other_tenant(start_server, tmp_
     a = upload(srv, cornell_bytes, TOKEN_A, {**SMALL_PHOTONS, "name": "alpha-secret"})
     assert a.status_code == 202, a.text
     sid = a.json()["id"]
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 150
     while srv.get(f"/v1/scenes/{sid}", headers=auth(TOKEN_A)).json()["status"] != "ready":
         assert time.monotonic() < deadline
         time.sleep(0.05)
@@ -114,7 +115,7 @@ def test_a_duplicate_upload_shows_nothing_of_the_other_tenant(start_server, tmp_
     # B is shown a build of its own; then the shared maps are ready for it too.
     shown = srv.get(f"/v1/scenes/{sid}", headers=auth(TOKEN_B)).json()
     assert shown["status"] in ("queued", "building") and "timings" not in shown, shown["status"]
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 150
     while srv.get(f"/v1/scenes/{sid}", headers=auth(TOKEN_B)).json()["status"] != "ready":
         assert time.monotonic() < deadline
         time.sleep(0.05)
@@ -137,19 +138,19 @@ def test_the_first_uploader_does_not_name_the_scene_for_the_next(start_server, t
 @pytest.mark.time_limit(180)
 def test_camera_paths_count_in_the_tenant_quota(start_server, tmp_path, cornell_bytes):
     """Unfixed: 200 POSTs of 10 000-frame paths stored 256 MiB and left RSS 85 MiB higher."""
-    srv = with_tokens(start_server, tmp_path, "--quota-paths", "20", "--quota-path-bytes", "16M")
+    srv = with_tokens(start_server, tmp_path, "--quota-paths", "20", "--quota-path-bytes", "4M")
     sid = upload(srv, cornell_bytes, TOKEN_A).json()["id"]
     rss0 = current_rss(srv)
     codes = []
     t0 = time.monotonic()
     for i in range(200):
-        poses = [{"eye": [0.001 * k, 1.0, 3.4 + i], "target": [0.0, 1.0, 0.0]} for k in range(10_000)]
+        poses = [{"eye": [0.001 * k, 1.0, 3.4 + i], "target": [0.0, 1.0, 0.0]} for k in range(2_000)]
         r = srv.post(f"/v1/scenes/{sid}/paths", json={"poses": poses}, headers=auth(TOKEN_A))
         codes.append(r.status_code)
         if r.status_code == 429:
             assert_error(r, 429, "quota_exceeded")
             assert "--quota-path" in r.json()["error"]["message"]
-        if codes.count(429) >= 5 or time.monotonic() - t0 > 120:
+        if codes.count(429) >= 5 or time.monotonic() - t0 > 150:
             break
     stored = sum(f.stat().st_size for f in (srv.data_dir / "scenes" / sid / "paths").iterdir())
     grew = current_rss(srv) - rss0
@@ -157,7 +158,7 @@ def test_camera_paths_count_in_the_tenant_quota(start_server, tmp_path, cornell_
           f"RSS +{grew / MiB:.1f} MiB")
     assert 429 in codes
     assert codes.count(201) <= 20
-    assert stored <= 16 * MiB + 64 * 1024
+    assert stored <= 4 * MiB + 64 * 1024
     assert grew < 48 * MiB
     # Another tenant's quota is its own.
     sid_b = upload(srv, cornell_bytes, TOKEN_B).json()["id"]

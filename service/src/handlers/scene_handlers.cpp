@@ -47,7 +47,11 @@ nlohmann::json resource_of(ServiceContext& ctx, const StoredScene& s, const std:
             shown.created = own->created;
         }
         const std::int64_t now = now_ms();
-        if (own->shown_until_ms > now && entry && entry->status != BuildStatus::failed) {
+        if (just_uploaded && !ctx.config.build_on_upload && own->shown_until_ms > now) {
+            // --no-build-on-upload: a fresh upload is only stored.
+            entry.reset();
+            record.reset();
+        } else if (own->shown_until_ms > now && entry && entry->status != BuildStatus::failed) {
             CacheEntryInfo view;
             const double span = double(std::max<std::int64_t>(1, own->shown_until_ms - own->shown_from_ms));
             const double done = double(now - own->shown_from_ms) / span;
@@ -163,8 +167,8 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         std::map<std::string, std::string> attachments;
         if (!req.tenant.empty()) attachments.emplace("owners", Tenants::owners_text(owner));
         const bool created = ctx.scenes.put(stored, bytes, known ? std::map<std::string, std::string>{} : attachments);
-        if (created) status = 202;
         if (created) {
+            status = 202;
             ctx.metrics.scenes_uploaded.inc();
             if (known) ctx.cache.erase(id); // a failed build of the corrupt copy
         }
@@ -183,7 +187,7 @@ HttpResponse post_scene(ServiceContext& ctx, const HttpRequest& req) {
         // The build this tenant is shown: none when its upload queued the real one.
         const std::optional<CacheEntryInfo> now = ctx.cache.info(id);
         const bool real = queues_build || !now || now->status == BuildStatus::failed;
-        if (!real && ctx.config.build_on_upload) {
+        if (!real) {
             owner.shown_from_ms = now_ms();
             owner.shown_until_ms = owner.shown_from_ms + shown_build_ms(ctx, *stored);
         }
