@@ -36,7 +36,8 @@ def refused(srv, body: bytes, status: int, *mentions: str) -> float:
 
 @pytest.mark.time_limit(120)
 def test_texture_decode_bomb_is_refused_naming_the_image(start_server):
-    """Unfixed: 202, then 4.29 GB in the cache at a 4.2 GB peak after 17 s."""
+    """A small GLB with one huge all-zero PNG used by 3 texture slots: 422 naming the image,
+    from its header, before decoding."""
     srv = start_server()
     body = textured_quad(png(8192, 8192))
     assert len(body) < 300_000
@@ -47,7 +48,7 @@ def test_texture_decode_bomb_is_refused_naming_the_image(start_server):
 
 
 def test_an_image_shared_by_three_textures_is_decoded_once(start_server):
-    """Unfixed: each glTF texture naming the image decoded it again (3 pyramids)."""
+    """An image that three glTF textures name is decoded once (one pyramid per colour space)."""
     srv = start_server()
     # Three slots, three glTF textures, one image: one pyramid of 1024^2 RGBA
     # floats per colour space (sRGB for the base colour, linear for the others).
@@ -71,7 +72,7 @@ def test_texture_budget_is_a_flag(start_server):
 
 @pytest.mark.parametrize("budget", [None, "64G"])
 def test_exr_environment_with_a_lying_header_is_refused(start_server, budget):
-    """Unfixed: a 10 KB EXR whose header claims 16384x16384 peaked at 3.09 GB before its 422."""
+    """A 10 KB EXR whose header claims 16384x16384: 422 before its pixels are allocated."""
     srv = start_server(*(["--max-texture-bytes", budget] if budget else []))
     exr = lying_exr(16384, 16384)
     assert len(exr) < 12_000
@@ -80,7 +81,7 @@ def test_exr_environment_with_a_lying_header_is_refused(start_server, budget):
 
 
 def test_rle_hdr_environment_past_the_budget_is_refused(start_server):
-    """Unfixed: a 4.2 MB run-length HDR (16384x4096) was kept: 809 MB, a 1.57 GB peak."""
+    """A 4.2 MB run-length HDR (16384x4096) past --max-texture-bytes: 422, nothing kept."""
     srv = start_server()
     hdr = rle_hdr(16384, 4096)
     assert len(hdr) < 4_500_000
@@ -97,8 +98,7 @@ def test_hdr_claiming_more_rows_than_it_holds_is_refused(start_server):
 
 @pytest.mark.parametrize("budget", [None, "64G"])
 def test_png_claiming_more_rows_than_it_holds_is_refused(start_server, budget):
-    """Unfixed: a 1.7 KB PNG claiming 8192x8192 and holding 4 rows made a 1.05 GB
-    transient (and the scene was stored with the texture ignored)."""
+    """A 1.7 KB PNG claiming 8192x8192 and holding 4 rows: 422 before the image is allocated."""
     srv = start_server(*(["--max-texture-bytes", budget] if budget else []))
     image = png(8192, 8192, rows=4)
     assert len(image) < 2_000

@@ -20,8 +20,8 @@ from hostile import MiB, address, connect, healthz_latency, peak_rss, raw_reques
 # -- bodies in flight --------------------------------------------------------------------
 @pytest.mark.time_limit(180)
 def test_bodies_in_flight_have_a_global_budget(start_server):
-    """Unfixed: 32 simultaneous 48 MiB uploads peaked at 1.59 GB, the 503s came only
-    after each body was read, and /healthz took up to 2.7 s."""
+    """32 simultaneous 48 MiB uploads: past --max-body-bytes-in-flight the rest get 503 before
+    their bodies are read, and /healthz stays quick."""
     srv = start_server("--max-body-bytes", "48M", "--max-body-bytes-in-flight", "128M")
     n, size = 32, 48 * MiB
     head = (f"POST /v1/scenes HTTP/1.1\r\nHost: x\r\nContent-Type: model/gltf+json\r\n"
@@ -92,7 +92,7 @@ def test_bodies_in_flight_have_a_global_budget(start_server):
 # -- names ---------------------------------------------------------------------------
 @pytest.mark.parametrize("raw", ["%ff%fe", "%c0%af", "a%e2%80%aeb", "a%c2%85b", "%ed%a0%80"])
 def test_names_that_are_not_clean_utf8_are_400_before_loading(start_server, cornell_bytes, raw):
-    """Unfixed: name=%ff%fe answered 500 with a JSON library's exception, after the scene was loaded."""
+    """name=%ff%fe (invalid UTF-8), NEL or a bidi override: 400 naming `name`, before the scene is loaded."""
     srv = start_server()
     r = srv.post(f"/v1/scenes?name={raw}&global_photons=20000&caustic_photons=50000", data=cornell_bytes,
                  headers={"Content-Type": "model/gltf+json"})
@@ -113,8 +113,8 @@ def test_a_clean_unicode_name_is_kept(start_server, cornell_bytes):
                                 b"Transfer-Encoding: identity\r\nTransfer-Encoding: chunked\r\n",
                                 b"Content-Length : 5\r\n"])
 def test_ambiguous_framing_headers_are_400(start_server, te):
-    """Unfixed: 'Transfer-Encoding : chunked' was an unknown header (its body then read
-    as the next request) and of two Transfer-Encoding headers the first was taken."""
+    """'Transfer-Encoding : chunked' (space before the colon) and two Transfer-Encoding
+    headers: 400, and the connection is closed (RFC 9112)."""
     srv = start_server()
     head = b"POST /v1/scenes HTTP/1.1\r\nHost: x\r\nContent-Type: model/gltf+json\r\n" + te + b"\r\n"
     status, headers, body = raw_request(srv, head, b"5\r\nhello\r\n0\r\n\r\n")
@@ -153,8 +153,8 @@ def _responses(s, expected: int, timeout: float) -> list[int]:
 
 
 def test_pipelined_requests_are_all_answered_or_the_connection_closed(start_server):
-    """Unfixed: of 3 requests in one write only the first was answered; the connection
-    then lingered until the keep-alive timeout."""
+    """3 requests in one write: each is answered in order, and the connection does
+    not linger until the keep-alive timeout."""
     srv = start_server("--keep-alive-timeout", "10")
     req = b"GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n"
     with connect(srv) as s:
@@ -175,8 +175,8 @@ def test_pipelined_requests_are_all_answered_or_the_connection_closed(start_serv
 
 
 def test_requests_split_across_writes_are_parsed_whole(start_server):
-    """Unfixed: a request whose head, body and successor were split across writes
-    was parsed wrongly: 404, then 400, 400 instead of 404, 200, 200."""
+    """A request whose head, body and successor arrive split across writes is parsed
+    whole: 404, 200, 200."""
     srv = start_server()
     parts = [b"POST /v1/scenes/0123456789abcdef/paths HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
              b"Content-Length: 2\r\n\r", b"\n{", b"}GET /healthz HT", b"TP/1.1\r\nHost: x\r\n\r\nGET /v1/scenes HTTP/1.1\r\n",
@@ -190,8 +190,8 @@ def test_requests_split_across_writes_are_parsed_whole(start_server):
 
 # -- one listener per port -----------------------------------------------------------
 def test_a_second_daemon_on_the_same_port_fails(start_server, binary, tmp_path):
-    """Unfixed: cpp-httplib's SO_REUSEPORT let a second photonmapd print 'listening'
-    on the same port; the kernel split connections between the two."""
+    """A second photonmapd on a port in use exits 1 (no SO_REUSEPORT), so the kernel
+    never splits connections between two daemons."""
     srv = start_server()
     _, port = address(srv)
     p = subprocess.Popen([str(binary), "--host", "127.0.0.1", "--port", str(port), "--data-dir",
@@ -211,7 +211,7 @@ def test_a_second_daemon_on_the_same_port_fails(start_server, binary, tmp_path):
 # -- light intensity -----------------------------------------------------------------
 @pytest.mark.parametrize("intensity", [2e38, 3.4e38, 1e30])
 def test_light_intensity_that_overflows_is_422(start_server, intensity):
-    """Unfixed: 2e38-3.4e38 was accepted and gave +Inf in 15 % of the pixels."""
+    """A light intensity whose photons would overflow (2e38-3.4e38) is refused with 422."""
     srv = start_server()
     doc = instanced_mesh(8, 1)
     doc["extensions"]["KHR_lights_punctual"]["lights"][0]["intensity"] = intensity

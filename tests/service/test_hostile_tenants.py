@@ -46,8 +46,8 @@ def stored_ids(srv) -> list[str]:
 # -- quota race ----------------------------------------------------------------------
 @pytest.mark.time_limit(180)
 def test_simultaneous_uploads_cannot_pass_the_quotas(start_server, tmp_path, cornell_bytes):
-    """Unfixed: 12 simultaneous uploads with --quota-scenes 3 --quota-builds 2 all got
-    202: 13 scenes stored, 12 builds queued."""
+    """12 simultaneous uploads with --quota-scenes 3 --quota-builds 2: quotas are checked
+    and reserved in one step, so no more pass than the quotas allow."""
     srv = with_tokens(start_server, tmp_path, "--quota-scenes", "3", "--quota-builds", "2")
     params = [{"global_photons": 3_000_000, "caustic_photons": 0, "seed": s} for s in range(12)]
     with concurrent.futures.ThreadPoolExecutor(12) as pool:
@@ -75,8 +75,8 @@ def comparable(resource: dict) -> dict:
 
 @pytest.mark.time_limit(400)
 def test_a_duplicate_upload_shows_nothing_of_the_other_tenant(start_server, tmp_path, cornell_bytes):
-    """Unfixed: B's upload of A's bytes answered 200, already ready, with A's name,
-    A's created time and A's build timings, and B could read A's camera path."""
+    """B's upload of A's bytes is answered as a fresh upload: B's own name, created time
+    and build, and A's camera path stays A's."""
     srv = with_tokens(start_server, tmp_path)
     a = upload(srv, cornell_bytes, TOKEN_A, {**SMALL_PHOTONS, "name": "alpha-secret"})
     assert a.status_code == 202, a.text
@@ -124,7 +124,7 @@ def test_a_duplicate_upload_shows_nothing_of_the_other_tenant(start_server, tmp_
 
 
 def test_the_first_uploader_does_not_name_the_scene_for_the_next(start_server, tmp_path, cornell_bytes):
-    """Unfixed: if B uploads first, B chooses the name that A sees."""
+    """Each tenant sees the name it gave; the first uploader does not name the scene for the next."""
     srv = with_tokens(start_server, tmp_path)
     b = upload(srv, cornell_bytes, TOKEN_B, {**SMALL_PHOTONS, "name": "chosen-by-beta"})
     a = upload(srv, cornell_bytes, TOKEN_A, {**SMALL_PHOTONS, "name": "alpha"})
@@ -137,7 +137,7 @@ def test_the_first_uploader_does_not_name_the_scene_for_the_next(start_server, t
 # -- camera path quotas --------------------------------------------------------------
 @pytest.mark.time_limit(180)
 def test_camera_paths_count_in_the_tenant_quota(start_server, tmp_path, cornell_bytes):
-    """Unfixed: 200 POSTs of 10 000-frame paths stored 256 MiB and left RSS 85 MiB higher."""
+    """Large camera paths count in the tenant's path quota (--quota-paths, --quota-path-bytes): 429 past it."""
     srv = with_tokens(start_server, tmp_path, "--quota-paths", "20", "--quota-path-bytes", "4M")
     sid = upload(srv, cornell_bytes, TOKEN_A).json()["id"]
     rss0 = current_rss(srv)
@@ -167,8 +167,8 @@ def test_camera_paths_count_in_the_tenant_quota(start_server, tmp_path, cornell_
 
 # -- disk full at the owners file ------------------------------------------------------
 def test_full_disk_at_the_owners_file_leaves_no_orphan(start_server, tmp_path, cornell_bytes):
-    """Unfixed: when the disk filled exactly at the owners file, the POST answered
-    507 but the scene directory stayed with no owners: invisible, undeletable, in no quota."""
+    """A disk that fills exactly at the owners file: 507, and no scene directory is left
+    behind without owners."""
     data = tmp_path / "ownersfull"
     data.mkdir()
     r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs", str(data)], capture_output=True)
@@ -211,8 +211,8 @@ def test_full_disk_at_the_owners_file_leaves_no_orphan(start_server, tmp_path, c
 
 # -- operational data ----------------------------------------------------------------
 def test_healthz_is_status_only_and_metrics_need_the_operator_token(start_server, tmp_path, cornell_bytes):
-    """Unfixed: /healthz showed the global scene count, builds and cache bytes to
-    anyone, and /metrics was readable by any tenant."""
+    """/healthz answers only its status to anyone but the operator, and /metrics needs
+    the operator's token."""
     srv = with_tokens(start_server, tmp_path, "--metrics-token", OPERATOR)
     assert upload(srv, cornell_bytes, TOKEN_A).status_code == 202
     h = srv.get("/healthz")
@@ -246,7 +246,7 @@ def _median_404(s: socket.socket, path: str, n: int) -> list[float]:
 
 @pytest.mark.time_limit(120)
 def test_a_404_for_another_tenants_id_takes_as_long_as_for_an_unknown_id(start_server, tmp_path, cornell_bytes):
-    """Unfixed: 60-90 us slower for an id another tenant holds (its owners file was read)."""
+    """A 404 for an id another tenant holds takes as long as for an unknown id."""
     srv = with_tokens(start_server, tmp_path)
     sid = upload(srv, cornell_bytes, TOKEN_A).json()["id"]
     unknown = "0123456789abcdef" if sid != "0123456789abcdef" else "fedcba9876543210"
