@@ -5,11 +5,13 @@ find_package(GTest REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_executable(accuracy_tests
+  test_dielectric_base.cpp
   test_diffuse_furnace.cpp
   test_frame_error_honesty.cpp
   test_glossy_highlight.cpp
   test_media.cpp
   test_mixed_furnace.cpp
+  test_refraction.cpp
   test_reference_scenes.cpp
 )
 target_link_libraries(accuracy_tests PRIVATE photonmap nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -42,7 +42,7 @@ TEST_P(FrameErrorHonesty, EstimateIsWithinAQuarterOfTheNoiseCorrectedRmse) {
         EXPECT_LT(ratio, 1.25) << c.scene << " " << quality;
         // cornell-plastic at final: the renderer's error against this
         // reference holds a part that is the same in every seed (0.017 of
-        // 0.0229; docs/cost-model.md), a bias no estimate of a frame's own
+        // 0.0225; docs/cost-model.md), a bias no estimate of a frame's own
         // error can see. There the estimate is held to not overstating,
         // and to the noise and maps it can see (seed-to-seed, 0.0155).
         if (std::string(c.scene) == "cornell-plastic" && std::string(quality) == "final")

@@ -58,8 +58,9 @@ void expect_relative(const glm::dvec3& got, const glm::dvec3& want, double tol, 
 // emissive wall of radiance Le.
 //  - Wall outside at z = -3: the ray runs 1.5 in the glass, leaves through
 //    z = -1 (transmittance 1 - R); the part reflected there runs 2 to the far
-//    face and 2 back before it leaves, and so on:
-//      L = Le (1 - R) T(1.5) / (1 - R^2 T(4)).
+//    face and 2 back before it leaves, and so on. Radiance entering the glass
+//    is compressed by n^2 (L / n^2 is invariant across the interface):
+//      L = n^2 Le (1 - R) T(1.5) / (1 - R^2 T(4)).
 //  - Wall inside at z = -0.5 (facing the camera): L = Le T(1), no interface.
 // No light is involved but the wall itself, so the camera's first segment
 // inside the medium is all that is tested: that segment must be attenuated too.
@@ -85,7 +86,7 @@ TEST(Media, CameraInsideAbsorbingGlassSeesAnEmitterAttenuatedByItsMedium) {
         EXPECT_EQ(f.non_finite_samples, 0u);
         const double r = fresnel_normal();
         const glm::dvec3 want = inside ? kLe * beer(1.0)
-                                       : kLe * (1.0 - r) * beer(1.5) / (glm::dvec3(1.0) - r * r * beer(4.0));
+                                       : kIor * kIor * kLe * (1.0 - r) * beer(1.5) / (glm::dvec3(1.0) - r * r * beer(4.0));
         expect_relative(mean(f.layer(pm::Layer::combined)), want, 0.01,
                         inside ? "emitter at 1 inside the glass" : "emitter outside, 1.5 of glass and one interface");
     }

@@ -31,9 +31,13 @@ void trace_one(const SceneData& scene, PhotonPass pass, Ray ray, glm::vec3 power
         const GltfBsdf bsdf(surf, ray.dir, options);
 
         // Storage rules: surfaces with a diffuse lobe only; the caustic map only L S+ D.
+        // The stored power carries the diffuse lobe's factor for this arrival
+        // direction (it depends on nothing else), so every estimate from the
+        // maps reads the lobe's reflected radiance as albedo().d / pi E; the
+        // photon itself goes on with its flux.
         if (bsdf.has_diffuse()) {
             const bool store = pass == PhotonPass::global || specular_events > 0;
-            if (store) out.push_back({surf.p, power, ray.dir, surf.ng_facing()});
+            if (store) out.push_back({surf.p, power * bsdf.diffuse_arrival_factor(), ray.dir, surf.ng_facing()});
         }
 
         const EventChoice choice = choose_event(bsdf.albedo(), power, rng.uniform());

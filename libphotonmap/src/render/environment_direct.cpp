@@ -23,11 +23,16 @@ struct Vertex {
 
 } // namespace
 
-glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, const Surface& s, int rounds, Rng& rng) {
+EnvironmentDirect environment_direct(const SceneData& scene, std::size_t light, const Surface& s,
+                                     const GltfBsdf* bsdf, int rounds, Rng& rng) {
     const EnvironmentMap& env = *scene.environment;
     const Vertex v(s);
     rounds = std::max(1, rounds);
-    glm::vec3 e(0.0f);
+    EnvironmentDirect out;
+    // f |cos| of the diffuse lobe, or cos / pi without a BSDF.
+    const auto lobe = [&](const glm::vec3& wi, float cos_ns) {
+        return bsdf ? bsdf->eval_diffuse(wi) : glm::vec3(cos_ns / kPi);
+    };
     // A constant environment is sampled best by the cosine alone (no variance
     // but visibility's): its own strategy then gets weight zero.
     const bool use_light = !env.is_constant();
@@ -37,8 +42,11 @@ glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, cons
         const DirectSample ds = use_light ? sample_direct(scene, light, s.p, {ul.x, ul.y, 0.0f}) : DirectSample{};
         const float cos_s = glm::dot(ds.wi, v.ns);
         if (use_light && ds.pdf > 0.0f && cos_s > 0.0f && glm::dot(ds.wi, v.ng) > 0.0f &&
-            ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f && light_visible(scene, s.p, v.origin, ds))
-            e += ds.irradiance * cos_s * power_heuristic(ds.pdf, cos_s / kPi);
+            ds.irradiance.x + ds.irradiance.y + ds.irradiance.z > 0.0f && light_visible(scene, s.p, v.origin, ds)) {
+            const float w = power_heuristic(ds.pdf, cos_s / kPi);
+            out.irradiance += ds.irradiance * cos_s * w;
+            out.diffuse += ds.irradiance * lobe(ds.wi, cos_s) * w;
+        }
 
         // The cosine lobe's sample; directions below the geometric surface carry nothing.
         const glm::vec2 uc = stratify(i, rounds, {rng.uniform(), rng.uniform()});
@@ -48,10 +56,13 @@ glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, cons
         if (!(pdf_c > 0.0f) || glm::dot(wi, v.ng) <= 0.0f) continue;
         const glm::vec3 l = env.radiance(wi);
         if (!(l.x + l.y + l.z > 0.0f) || scene.bvh->occluded(v.origin, wi, INFINITY)) continue;
-        // L cos / pdf_c = pi L.
-        e += l * kPi * (use_light ? power_heuristic(pdf_c, env.pdf(wi)) : 1.0f);
+        const float w = use_light ? power_heuristic(pdf_c, env.pdf(wi)) : 1.0f;
+        out.irradiance += l * (kPi * w); // L cos / pdf_c = pi L
+        out.diffuse += l * lobe(wi, local.z) * (w / pdf_c);
     }
-    return e / float(rounds);
+    out.irradiance /= float(rounds);
+    out.diffuse /= float(rounds);
+    return out;
 }
 
 float environment_light_pdf(const SceneData& scene, const glm::vec3& wi, const glm::vec3& ns) {

@@ -14,9 +14,17 @@
 
 namespace pm::detail {
 
-// Irradiance E at s from lights[light] (the environment), unoccluded part,
-// averaged over `rounds` stratified rounds.
-glm::vec3 environment_irradiance(const SceneData& scene, std::size_t light, const Surface& s, int rounds, Rng& rng);
+// Direct light at s from lights[light] (the environment), unoccluded part,
+// averaged over `rounds` stratified rounds, from the same samples:
+//   irradiance E, and
+//   diffuse: the radiance the BSDF's diffuse lobe reflects, its own
+//   evaluation f |cos| against each sample (with `bsdf` null, E / pi).
+struct EnvironmentDirect {
+    glm::vec3 irradiance{0.0f};
+    glm::vec3 diffuse{0.0f};
+};
+EnvironmentDirect environment_direct(const SceneData& scene, std::size_t light, const Surface& s,
+                                     const GltfBsdf* bsdf, int rounds, Rng& rng);
 
 // Next-event estimation of the environment on a glossy lobe (part of the
 // specular layer): `rounds` samples of the environment's own strategy (its

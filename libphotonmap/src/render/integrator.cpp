@@ -65,6 +65,7 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
     static std::atomic<std::uint64_t> next_id{1};
     m_id = next_id.fetch_add(1, std::memory_order_relaxed);
     m_bsdf.multiple_scattering = maps.settings.energy_compensation;
+    m_bsdf.transport = Transport::radiance; // camera and gather paths; the photons carry flux
     for (std::size_t i = 0; i < scene.lights.size(); ++i)
         if (scene.lights[i].type == LightType::area) m_light_of_mesh[scene.lights[i].mesh] = int(i);
 }
@@ -110,16 +111,17 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
         const bool area = m_scene.lights[li].type == LightType::area;
         const int n = area ? area_samples : 1;
         if (m_scene.lights[li].type == LightType::environment) { // environment_direct.hpp: importance-sampled, MIS with cosine samples
-            // The diffuse lobe as its albedo / pi; a sampled glossy lobe by next-event estimation
-            // weighed against its BSDF samples (which weigh themselves in radiance()'s miss), one
-            // nothing samples (glossy_samples 0) as its albedo / pi too.
+            // The diffuse lobe by its own evaluation against each sample; a sampled glossy lobe by
+            // next-event estimation weighed against its BSDF samples (which weigh themselves in
+            // radiance()'s miss), one nothing samples (glossy_samples 0) as its albedo / pi E.
             // Inside an absorbing medium nothing reaches infinity (an unoccluded ray means an open volume).
             const bool glossy_here = want_glossy && glossy_samples == 0;
             const glm::vec3 t_inf = medium.transmittance(INFINITY);
             if (want_diffuse || glossy_here) {
-                const glm::vec3 e = (1.0f / kPi) * t_inf * environment_irradiance(m_scene, li, s, area_samples, rng);
-                if (want_diffuse) out.diffuse += bsdf.albedo().d * e;
-                if (glossy_here) out.glossy += bsdf.albedo().s * e;
+                const EnvironmentDirect e =
+                    environment_direct(m_scene, li, s, want_diffuse ? &bsdf : nullptr, area_samples, rng);
+                if (want_diffuse) out.diffuse += t_inf * e.diffuse;
+                if (glossy_here) out.glossy += bsdf.albedo().s * (1.0f / kPi) * t_inf * e.irradiance;
             }
             if (want_glossy && glossy_samples > 0 && any_positive(t_inf) &&
                 environment_glossy_wanted(*m_scene.environment, bsdf.roughness()))

@@ -42,8 +42,15 @@ struct BsdfSample {
     bool ok = false;
 };
 
+// What a path carries across a refracting interface. Radiance (camera and
+// gather paths) is compressed into the denser medium: L / n^2 is invariant,
+// so a refraction scales it by (eta_i / eta_t)^2. Importance (photons, which
+// carry flux) is not scaled. Thin walls and reflections are the same in both.
+enum class Transport { importance, radiance };
+
 struct BsdfOptions {
     bool multiple_scattering = false; // Kulla-Conty energy compensation of the GGX lobe
+    Transport transport = Transport::importance;
 };
 
 class GltfBsdf {
@@ -60,12 +67,20 @@ public:
 
     // f |cos_i| for the non-delta lobes; wi world, unit. 0 below the surface.
     glm::vec3 eval_diffuse(const glm::vec3& wi) const;
+    // The diffuse lobe's incident-angle factor (1 - A(mu)) / (1 - A_avg) for
+    // light arriving along the direction this BSDF was made with (wo = -dir
+    // is then the incident direction): what a photon stored here carries on
+    // top of its flux, so that albedo().d / pi times a density estimate is
+    // the lobe's reflected radiance (1 for a plain Lambert base).
+    float diffuse_arrival_factor() const { return m_base_o * m_base_norm; }
     glm::vec3 eval_glossy(const glm::vec3& wi) const;
     // Density of sample_specular on a glossy lobe (solid angle).
     float pdf_glossy(const glm::vec3& wi) const;
 
     BsdfSample sample_diffuse(glm::vec2 u) const;
     BsdfSample sample_specular(glm::vec2 u, float u_lobe = 0.5f) const;
+    // The delta transmission; its weight is the lobe's transmittance, times
+    // (eta_i / eta_t)^2 across a refraction for Transport::radiance.
     BsdfSample sample_transmission() const;
 
 private:
@@ -79,6 +94,7 @@ private:
     bool m_thin = true, m_front = true;
     float m_rough = 0.0f, m_alpha = 0.0f;
     bool m_glossy = false, m_ms = false;
+    bool m_radiance = false;       // Transport::radiance
     glm::vec3 m_f0{0.0f};          // F0 of the combined specular (metal + w x dielectric)
     float m_f90 = 0.0f;
     float m_f0_max = 0.0f;         // max channel of the dielectric F0 (unweighted)
