@@ -152,9 +152,17 @@ TEST(Glass, LosslessSphereVanishesInTheFurnace) {
     }
 }
 
-TEST(Glass, SlabWithCoplanarFacesVanishesInTheFurnace) {
+TEST(Glass, SlabWithCoplanarFacesNeverGainsEnergy) {
     // A solid slab of zero thickness (its two faces coplanar); two slabs
     // stacked so that the top of one is coplanar with the bottom of the other.
+    // A ray crosses only the one of two coincident faces that it meets (the
+    // other lies within the spawn offset). Camera paths carry radiance, which
+    // a refraction scales by (n_i / n_t)^2 from the media the path is in: a
+    // face it skips on the way out leaves it "inside" glass it has left, and
+    // what it sees there reads 1 / n^2 of the furnace (a skipped way in, or
+    // leaving a solid it never entered, changes nothing). Such input is
+    // ill-posed, but no light is created: every block is at most the furnace,
+    // at least 1 / n^2 of it, and the photons (flux) conserve energy.
     for (int variant : {0, 1}) {
         SCOPED_TRACE(variant == 0 ? "zero thickness" : "stacked");
         pm::test::GltfBuilder b = furnace_box({0.0f, 0.3f, -0.2f}, {0, -1, 0});
@@ -167,10 +175,20 @@ TEST(Glass, SlabWithCoplanarFacesVanishesInTheFurnace) {
             b.box({-0.6f, -0.5f, -0.6f}, {0.6f, -0.3f, 0.2f}, glass, false);
         }
         const FurnaceView v = render_furnace(b);
-        // 0.15 for the zero-thickness slab (h8a, issue 8): with Russian roulette
-        // instead of hard depth cuts one 6x6 corner block sits at 0.88 at this
-        // sample count (noise at the slab's edge; the image mean is held at 0.06).
-        expect_invisible(v.frame, variant == 0 ? 0.15 : 0.12);
+        const pm::Image& img = v.frame.layer(pm::Layer::combined);
+        const double lowest = 1.0 / (1.5 * 1.5);
+        EXPECT_LT(pm::stress::mean(img), 1.03 * kFurnaceL);
+        EXPECT_GT(pm::stress::mean(img), lowest * kFurnaceL);
+        // 0.15 above for noise at the slab's edge (one 6x6 corner block sat at
+        // 0.88 of the furnace when the slab was invisible).
+        for (int by = 0; by < img.height; by += 6)
+            for (int bx = 0; bx < img.width; bx += 6) {
+                const double m = pm::stress::mean(img, {bx, by, bx + 6, by + 6}) / kFurnaceL;
+                EXPECT_LT(m, 1.15) << "block " << bx << ", " << by;
+                EXPECT_GT(m, lowest - 0.15) << "block " << bx << ", " << by;
+            }
+        const double phi = M_PI * 24.0;
+        EXPECT_NEAR(pm::stress::stored_power(v.maps->data().global).x / (phi / (1.0 - kAlbedo)), 1.0, 0.03);
     }
 }
 
@@ -178,12 +196,16 @@ TEST(Glass, SlabRestingOnTheFloorNeverGainsEnergy) {
     // The slab's bottom face is coplanar with the floor (z-fighting): a ray
     // leaving the glass there is pushed past both faces and may tunnel out of
     // the box, so some light is lost (ill-posed input), but none is created.
+    // A ray that meets the floor instead sees it in optical contact with the
+    // glass: the floor's radiance into the glass is the furnace's, and it
+    // leaves the top face as 1 / n^2 of it (L / n^2 is invariant), so the
+    // image mean lies between 1 / n^2 of the furnace and the furnace.
     pm::test::GltfBuilder b = furnace_box({0.0f, 0.3f, -0.2f}, {0, -1, 0});
     b.box({-0.6f, -1.0f, -0.6f}, {0.6f, -0.5f, 0.2f}, b.glass(1.5f), false);
     const FurnaceView v = render_furnace(b);
     const pm::Image& img = v.frame.layer(pm::Layer::combined);
     EXPECT_LT(pm::stress::mean(img), 1.03 * kFurnaceL);
-    EXPECT_GT(pm::stress::mean(img), 0.6 * kFurnaceL);
+    EXPECT_GT(pm::stress::mean(img), 1.0 / (1.5 * 1.5) * kFurnaceL);
     for (int by = 0; by < img.height; by += 6)
         for (int bx = 0; bx < img.width; bx += 6)
             EXPECT_LT(pm::stress::mean(img, {bx, by, bx + 6, by + 6}), 1.15 * kFurnaceL) << "block " << bx << ", " << by;

@@ -46,6 +46,19 @@ private:
 
 Ray spawn(const Surface& s, const glm::vec3& dir) { return Ray{spawn_origin(s.p, s.ng, dir), dir}; }
 
+// Radiance refracted from the medium `beyond` into `here` (a camera or gather
+// path crossing from here into beyond): L / n^2 is invariant along a ray, so
+// it arrives scaled by (n_here / n_beyond)^2; flux (photons) is not. The
+// indices are the paths' media, not the surface's sides, so a crossing the
+// path could not have made (a face skipped where two solids share it, or
+// leaving a solid it never entered) changes nothing, and the factors along a
+// path multiply to (n_camera / n_end)^2 whatever its geometry.
+float radiance_scale(const MediumStack& here, const MediumStack& beyond) {
+    const float n_here = here.innermost() ? here.innermost()->ior : 1.0f;
+    const float n_beyond = beyond.innermost() ? beyond.innermost()->ior : 1.0f;
+    return (n_here * n_here) / (n_beyond * n_beyond);
+}
+
 // Russian roulette past kMinDepth: survive with the throughput's max channel
 // (at most 1). Returns the survival probability, 0 when the path ends.
 float survive(int depth, const glm::vec3& beta, Rng& rng) {
@@ -65,7 +78,10 @@ Integrator::Integrator(const SceneData& scene, const PhotonMapsData& maps, const
     static std::atomic<std::uint64_t> next_id{1};
     m_id = next_id.fetch_add(1, std::memory_order_relaxed);
     m_bsdf.multiple_scattering = maps.settings.energy_compensation;
-    m_bsdf.transport = Transport::radiance; // camera and gather paths; the photons carry flux
+    // A solid dielectric changes the radiance crossing it (radiance_scale): paths track
+    // their media then too, even where nothing absorbs.
+    for (const TriangleMesh& mesh : scene.meshes)
+        if (bounds_medium(scene.materials[mesh.material])) m_media = true;
     for (std::size_t i = 0; i < scene.lights.size(); ++i)
         if (scene.lights[i].type == LightType::area) m_light_of_mesh[scene.lights[i].mesh] = int(i);
 }
@@ -185,10 +201,14 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, MediumStack med
         const BsdfSample smp = sample_event(bsdf, ch.event, {rng.uniform(), rng.uniform()}, rng.uniform());
         if (!smp.ok) return glm::vec3(0.0f);
         beta *= smp.weight / ch.probability;
+        if (m_media && ch.event == Event::transmit) {
+            const MediumStack beyond = medium.crossed(s);
+            beta *= radiance_scale(medium, beyond);
+            medium = beyond;
+        }
         const float q = survive(bounce, beta, rng);
         if (!(q > 0.0f)) return glm::vec3(0.0f);
         beta /= q;
-        if (m_media && ch.event == Event::transmit) medium = medium.crossed(s);
         ray = spawn(s, smp.wi);
         hit = m_scene.bvh->intersect(ray);
         if (!hit.valid()) return glm::vec3(0.0f);
@@ -254,7 +274,8 @@ glm::vec3 Integrator::specular_radiance(const Surface& s, const GltfBsdf& bsdf, 
         const BsdfSample smp = bsdf.sample_transmission();
         if (!smp.ok) return glm::vec3(0.0f);
         const MediumStack beyond = m_media ? medium.crossed(s) : medium;
-        return smp.weight * radiance(spawn(s, smp.wi), depth + 1, b * smp.weight, {}, beyond, rng);
+        const glm::vec3 w = smp.weight * radiance_scale(medium, beyond);
+        return w * radiance(spawn(s, smp.wi), depth + 1, b * w, {}, beyond, rng);
     };
 
     if (depth < kBranchDepth || !(has_s && has_t)) {

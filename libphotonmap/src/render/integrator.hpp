@@ -132,7 +132,9 @@ private:
     BsdfOptions m_bsdf;
     float m_caustic_radius;
     std::vector<int> m_light_of_mesh; // area light index per mesh, -1 for none
-    bool m_media = false;             // the scene has an absorbing volume: paths track their medium
+    // Paths track their media: the scene has an absorbing volume (Beer-Lambert)
+    // or a solid dielectric (the radiance factor of a refraction).
+    bool m_media = false;
     std::uint64_t m_id = 0;           // unique per integrator: keys the per-thread camera_media memo
 };
 

@@ -28,7 +28,7 @@ float relative_ior(const ShadingParams& p, const Surface& surf) {
 
 GltfBsdf::GltfBsdf(const Surface& s, const glm::vec3& dir, const BsdfOptions& options)
     : m_p(s.params), m_frame(s.ns_facing()), m_ng(s.ng_facing()), m_wo_world(-dir), m_thin(s.params.thin_walled),
-      m_front(s.front), m_radiance(options.transport == Transport::radiance) {
+      m_front(s.front) {
     m_wo = m_frame.to_local(m_wo_world);
     if (m_wo.z < kMinCos) { // the interpolated normal turns away from the viewer: shade with the true one
         m_frame = Frame3(m_ng);
@@ -202,14 +202,13 @@ BsdfSample GltfBsdf::sample_specular(glm::vec2 u, float u_lobe) const {
 BsdfSample GltfBsdf::sample_transmission() const {
     BsdfSample out;
     const glm::vec3 dir = -m_wo_world;
-    out.weight = m_trans;
     if (m_thin) {
         out.wi = dir;
     } else {
-        const float eta = m_front ? m_p.ior : 1.0f / m_p.ior; // eta_t / eta_i
+        const float eta = m_front ? m_p.ior : 1.0f / m_p.ior;
         if (!refract(dir, m_frame.n, eta, out.wi)) return out;
-        if (m_radiance) out.weight /= eta * eta;
     }
+    out.weight = m_trans;
     out.ok = max3(m_trans) > 0.0f;
     return out;
 }

@@ -42,15 +42,8 @@ struct BsdfSample {
     bool ok = false;
 };
 
-// What a path carries across a refracting interface. Radiance (camera and
-// gather paths) is compressed into the denser medium: L / n^2 is invariant,
-// so a refraction scales it by (eta_i / eta_t)^2. Importance (photons, which
-// carry flux) is not scaled. Thin walls and reflections are the same in both.
-enum class Transport { importance, radiance };
-
 struct BsdfOptions {
     bool multiple_scattering = false; // Kulla-Conty energy compensation of the GGX lobe
-    Transport transport = Transport::importance;
 };
 
 class GltfBsdf {
@@ -79,8 +72,9 @@ public:
 
     BsdfSample sample_diffuse(glm::vec2 u) const;
     BsdfSample sample_specular(glm::vec2 u, float u_lobe = 0.5f) const;
-    // The delta transmission; its weight is the lobe's transmittance, times
-    // (eta_i / eta_t)^2 across a refraction for Transport::radiance.
+    // The delta transmission; its weight is the lobe's transmittance, what
+    // flux carries across. Radiance also changes by (n_i / n_t)^2 there: the
+    // integrator's, from the media its path is in (render/integrator.cpp).
     BsdfSample sample_transmission() const;
 
 private:
@@ -94,7 +88,6 @@ private:
     bool m_thin = true, m_front = true;
     float m_rough = 0.0f, m_alpha = 0.0f;
     bool m_glossy = false, m_ms = false;
-    bool m_radiance = false;       // Transport::radiance
     glm::vec3 m_f0{0.0f};          // F0 of the combined specular (metal + w x dielectric)
     float m_f90 = 0.0f;
     float m_f0_max = 0.0f;         // max channel of the dielectric F0 (unweighted)
