@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 add_executable(accuracy_tests
   test_dielectric_base.cpp
+  test_caustic_cache.cpp
   test_diffuse_furnace.cpp
   test_glossy_highlight.cpp
   test_media.cpp

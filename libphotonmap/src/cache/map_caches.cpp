@@ -6,7 +6,8 @@
 
 namespace pm::detail {
 
-void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vector<std::uint32_t>& global_slot_of_input) {
+void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vector<std::uint32_t>& global_slot_of_input,
+                     const std::vector<RecordSite>& caustic_sites) {
     if (maps.has_global()) {
         std::vector<RecordSite> sites;
         sites.reserve(maps.global.size() / kGatherRecordStride + 1);
@@ -17,7 +18,7 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vect
         maps.gather_cache = std::make_unique<RecordCache>(
             sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f}, kGatherRecordLeafSize);
     }
-    if (maps.has_caustic()) {
+    if (maps.has_caustic() && !caustic_sites.empty()) {
         // Made for the default caustic estimate; a render asking for another
         // k or radius estimates per sample instead.
         const RenderSettings defaults;
@@ -25,7 +26,7 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vect
         maps.caustic_cache_radius = defaults.caustic_radius;
         const float radius = float(defaults.caustic_radius) * scene_diagonal;
         maps.caustic_cache = std::make_unique<RecordCache>(
-            maps.caustic, RecordLookup{kCausticRecordBlend, radius, 0.8f, 0.95f});
+            caustic_sites, RecordLookup{kCausticRecordBlend, radius, 0.8f, 0.95f, true, kCausticRecordSpread}, kCausticRecordLeafSize);
     }
 }
 

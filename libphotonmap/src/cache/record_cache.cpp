@@ -1,5 +1,7 @@
 #include "record_cache.hpp"
 
+#include <oneapi/tbb/parallel_for.h>
+
 namespace pm::detail {
 
 namespace {
@@ -20,15 +22,33 @@ RecordCache::RecordCache(const std::vector<RecordSite>& sites, const RecordLooku
     for (std::size_t slot = 0; slot < sites.size(); ++slot)
         m_normals[slot] = encode_octahedral(sites[slot_to_input[slot]].normal);
     m_ids = std::move(slot_to_input);
+    if (lookup.area_weights && m_size > 0 && lookup.max_radius > 0.0f) {
+        // Each record's k-th nearest fellow (its own tree's k + 1 nearest include itself).
+        const std::size_t k = std::min(lookup.k, kMaxK);
+        // Sparse records are found farther than the lookup's radius: an area cut
+        // there would weigh them below the dense ones, which the weights are for.
+        const float max_r2 = lookup.max_radius * lookup.max_radius, search_r2 = 64.0f * max_r2;
+        m_area.resize(m_size);
+        oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, m_size, 1024), [&](auto range) {
+            std::vector<Neighbor> found;
+            for (std::size_t slot = range.begin(); slot < range.end(); ++slot) {
+                m_own_tree->knn(m_own_tree->position(std::uint32_t(slot)), k + 1, search_r2, found, false);
+                float r2 = search_r2;
+                if (found.size() == k + 1) {
+                    r2 = 0.0f;
+                    for (const Neighbor& nb : found) r2 = std::max(r2, nb.distance2);
+                }
+                // pi r^2 / k; the factor common to all records is dropped. Normalised
+                // to the radius, so a blend's weights stay well inside float range.
+                m_area[slot] = std::max(r2 / max_r2, 1e-8f);
+            }
+        });
+    }
 }
-
-RecordCache::RecordCache(const PhotonStore& store, const RecordLookup& lookup)
-    : m_lookup(lookup), m_size(store.size()), m_slots(std::make_unique<std::atomic<std::uint64_t>[]>(store.size())),
-      m_store(&store) {}
 
 std::size_t RecordCache::bytes() const {
     std::size_t b = sizeof(*this) + m_size * sizeof(std::atomic<std::uint64_t>) +
-                    (m_normals.capacity() + m_ids.capacity()) * sizeof(std::uint32_t);
+                    (m_normals.capacity() + m_ids.capacity()) * sizeof(std::uint32_t) + m_area.capacity() * sizeof(float);
     if (m_own_tree) b += m_own_tree->bytes();
     return b;
 }

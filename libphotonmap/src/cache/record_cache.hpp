@@ -15,10 +15,10 @@
 // The storage is allocated when the maps are built and never grows, so the
 // bytes are known up front (PhotonMaps::bytes, the service's LRU budget):
 // 8 bytes a record (the value rounded to nearest in 62 bits, 2^-17 of its
-// largest channel at worst, and a ready bit in one atomic word), plus, for
-// records that are not a photon store's photons, a kd-tree and a packed normal.
+// largest channel at worst, and a ready bit in one atomic word), plus a
+// kd-tree, a packed normal, the record's id and, with area weights, its area.
+#include "../photons/kd_tree.hpp"
 #include "../photons/octahedral.hpp"
-#include "../photons/photon_store.hpp"
 #include "../photons/shared_exponent.hpp"
 
 #include <glm/geometric.hpp>
@@ -46,6 +46,19 @@ struct RecordLookup {
     float max_radius = 0.0f;      // world units; records farther away are ignored
     float min_cos = 0.8f;         // weight reaches 0 at this normal cosine ...
     float full_cos = 0.95f;       // ... and 1 at this one
+    // Weigh each record also by the area it stands for, pi r^2 / k with r the
+    // distance of its k-th nearest fellow record: for records whose density
+    // follows the value (at photons of a caustic), so that a blend near a
+    // bright caustic's edge is not drawn to the many records on its bright
+    // side. The blend is then a kernel average over area, not over records.
+    bool area_weights = false;
+    // With area_weights: blend only where the records lie about as densely
+    // around p as around themselves, the (k+1)-th record's distance^2 at p (or
+    // max_radius^2 when fewer lie within it) at most max_spread x the blended
+    // records' mean area; else nullopt. Beyond a caustic's edge the nearest
+    // records all lie inside it, and a blend of them would carry its light
+    // outwards.
+    float max_spread = 0.0f;
 };
 
 class RecordCache {
@@ -55,9 +68,6 @@ public:
     // numbered in the tree's slot order, not in the order of `sites`; id()
     // gives back a record's place in `sites`.
     RecordCache(const std::vector<RecordSite>& sites, const RecordLookup& lookup, int leaf_size = KdTree::kLeafSize);
-    // A record at each photon of `store` (numbered by its slots), which must
-    // outlive the cache: no second tree, no second normal.
-    RecordCache(const PhotonStore& store, const RecordLookup& lookup);
     RecordCache(const RecordCache&) = delete;
     RecordCache& operator=(const RecordCache&) = delete;
 
@@ -66,10 +76,10 @@ public:
     RecordSite site(std::uint32_t index) const { return {tree().position(index), normal(index)}; }
     // What a fill seeds its random stream from: the record's place in the
     // sites it was made from (stable when float rounding reshapes the tree,
-    // unlike its index), or its index for a store's photons.
-    std::uint32_t id(std::uint32_t index) const { return m_ids.empty() ? index : m_ids[index]; }
+    // unlike its index).
+    std::uint32_t id(std::uint32_t index) const { return m_ids[index]; }
     const RecordLookup& parameters() const { return m_lookup; }
-    // Bytes held: the value words, and the tree, normals and ids when owned.
+    // Bytes held: the value words, the tree, normals, ids and areas.
     std::size_t bytes() const;
     // Records filled so far (for stats and tests).
     std::size_t filled() const;
@@ -77,10 +87,11 @@ public:
     // Blended value at p for a surface facing n, filling missing records with
     // fill(index) -> glm::vec3 (which must depend only on the index and the
     // maps). nullopt when no record lies near enough facing the same way.
-    // `blend_radius`, when given, receives the radius the blend's weights fall to 0 at.
+    // `blend_radius`, when given, receives the radius the blend's weights fall to 0 at;
+    // `none_near`, whether nullopt meant that no record lies within max_radius.
     template <class Fill>
     std::optional<glm::vec3> lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill,
-                                    float* blend_radius = nullptr) const;
+                                    float* blend_radius = nullptr, bool* none_near = nullptr) const;
 
     // The value of one record, filled with fill(index) when missing.
     template <class Fill>
@@ -91,20 +102,16 @@ private:
     static constexpr std::uint64_t kReady = std::uint64_t(1) << 63; // above Code's 62 bits
     static constexpr int kBase = -126; // Code::base_for(FLT_MAX): the whole float range
 
-    const KdTree& tree() const { return m_store ? m_store->tree() : *m_own_tree; }
-    glm::vec3 normal(std::uint32_t index) const {
-        return m_store ? m_store->normal(index) : decode_octahedral(m_normals[index]);
-    }
+    const KdTree& tree() const { return *m_own_tree; }
+    glm::vec3 normal(std::uint32_t index) const { return decode_octahedral(m_normals[index]); }
 
     RecordLookup m_lookup;
     std::size_t m_size = 0;
     std::unique_ptr<std::atomic<std::uint64_t>[]> m_slots; // 0: not filled yet
-    // Records of their own (gather records) ...
     std::optional<KdTree> m_own_tree;
     std::vector<std::uint32_t> m_normals; // octahedral, in slot order
     std::vector<std::uint32_t> m_ids;     // place in the sites, in slot order
-    // ... or a store's photons (caustic records).
-    const PhotonStore* m_store = nullptr;
+    std::vector<float> m_area;            // RecordLookup::area_weights, in slot order
 };
 
 template <class Fill>
@@ -124,11 +131,12 @@ glm::vec3 RecordCache::value(std::uint32_t index, Fill&& fill) const {
 
 template <class Fill>
 std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill,
-                                             float* blend_radius) const {
+                                             float* blend_radius, bool* none_near) const {
     thread_local std::vector<Neighbor> found;
     const float max_r2 = m_lookup.max_radius * m_lookup.max_radius;
     const std::size_t k = std::min(m_lookup.k, kMaxK);
     tree().knn(p, k + 1, max_r2, found, false);
+    if (none_near) *none_near = found.empty();
     if (found.empty()) return std::nullopt;
     // The (k+1)-th nearest sets the radius, so the record entering or leaving
     // the blend does so with weight 0.
@@ -141,7 +149,7 @@ std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3
     if (blend_radius) *blend_radius = std::sqrt(r2);
     const float inv_cos = 1.0f / (m_lookup.full_cos - m_lookup.min_cos);
     glm::vec3 sum(0.0f);
-    float wsum = 0.0f;
+    float wsum = 0.0f, plain = 0.0f; // plain: without the area weights, for the cut-off
     // A fill may run another lookup on this thread: work on a copy.
     std::array<Neighbor, kMaxK + 1> near;
     const std::size_t count = std::min(found.size(), near.size());
@@ -151,12 +159,15 @@ std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3
         const float wd = 1.0f - std::sqrt(nb.distance2) * inv_r;
         if (!(wd > 0.0f)) continue;
         const float wn = std::clamp((glm::dot(normal(nb.index), n) - m_lookup.min_cos) * inv_cos, 0.0f, 1.0f);
-        const float w = wd * wn;
-        if (!(w > 0.0f)) continue;
+        if (!(wd * wn > 0.0f)) continue;
+        const float w = wd * wn * (m_area.empty() ? 1.0f : m_area[nb.index]);
         sum += w * value(nb.index, fill);
         wsum += w;
+        plain += wd * wn;
     }
-    if (!(wsum > 1e-6f)) return std::nullopt;
+    if (!(plain > 1e-6f) || !(wsum > 0.0f)) return std::nullopt;
+    if (m_lookup.max_spread > 0.0f && !m_area.empty() && r2 > m_lookup.max_spread * max_r2 * (wsum / plain))
+        return std::nullopt;
     return sum / wsum;
 }
 

@@ -9,9 +9,12 @@ namespace pm::detail {
 
 // Global photons: k = 64 estimates when the maps are built.
 constexpr int kGlobalLeafSize = 64;
-// Caustic photons (a third of the photons): the caustic records' 9-nearest
-// blend at every camera sample; smaller leaves cost more than the budget.
+// Caustic photons (a third of the photons): k = 64 estimates when a caustic
+// record is filled, or at every camera sample without the records.
 constexpr int kCausticLeafSize = 64;
+// Caustic records (at a quarter as many photons of their own trace): the
+// 9-nearest blend at every camera sample.
+constexpr int kCausticRecordLeafSize = 16;
 // Precomputed irradiance points (a quarter of the global photons): the
 // nearest one at every final-gather ray.
 constexpr int kIrradianceLeafSize = 32;

@@ -152,7 +152,16 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
             data->caustic = detail::build_map(sd, detail::PhotonPass::caustic, settings.caustic_photons, settings,
                                               bsdf_options, options, st);
         auto t0 = Clock::now();
-        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f), global_slot_of_input);
+        std::vector<detail::RecordSite> caustic_sites;
+        if (data->has_caustic()) {
+            const std::vector<detail::Photon> sites = detail::trace_photons(
+                sd, detail::PhotonPass::caustic, settings.caustic_photons / detail::kCausticSiteStride,
+                settings.max_depth, bsdf_options, settings.seed, {}, options.cancel, nullptr,
+                detail::RngDomain::caustic_record_sites);
+            caustic_sites.reserve(sites.size());
+            for (const detail::Photon& ph : sites) caustic_sites.push_back({ph.position, ph.normal});
+        }
+        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f), global_slot_of_input, caustic_sites);
         st.timings.push_back({"record caches", detail::seconds_since(t0)});
     });
     return std::make_shared<const PhotonMaps>(std::move(data));

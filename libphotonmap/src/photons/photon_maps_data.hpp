@@ -23,8 +23,9 @@ struct PhotonMapsData {
     // World-space caches shared by every frame of these maps (src/cache/),
     // filled lazily by the renderer; values depend on record index and maps only.
     //   gather_cache: final-gathered irradiance at every kGatherRecordStride-th global photon (slot order).
-    //   caustic_cache: caustic irradiance at each caustic photon, for the
-    //   caustic_k / caustic_radius it was made for (other settings estimate per sample).
+    //   caustic_cache: caustic irradiance at the photons of a caustic trace of its own
+    //   (kCausticSiteStride), for the caustic_k / caustic_radius it was made for
+    //   (other settings estimate per sample).
     std::unique_ptr<RecordCache> gather_cache;
     std::unique_ptr<RecordCache> caustic_cache;
     int caustic_cache_k = 0;

@@ -80,7 +80,7 @@ std::vector<std::uint64_t> allocate_photons(const std::vector<Light>& lights, st
 
 std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::uint64_t emitted, int max_depth,
                                   const BsdfOptions& options, std::uint64_t seed, const ProgressCallback& progress, const CancelToken* cancel,
-                                  TraceStats* stats) {
+                                  TraceStats* stats, std::optional<RngDomain> domain_override) {
     const std::vector<std::uint64_t> per_light = allocate_photons(scene.lights, emitted);
     std::vector<std::uint64_t> first(per_light.size() + 1, 0);
     for (std::size_t i = 0; i < per_light.size(); ++i) first[i + 1] = first[i] + per_light[i];
@@ -95,7 +95,9 @@ std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::
     std::vector<std::vector<Photon>> results(blocks);
     ProgressReporter reporter(progress, cancel,
                               pass == PhotonPass::global ? "global photons" : "caustic photons", total);
-    const RngDomain domain = pass == PhotonPass::global ? RngDomain::global_photons : RngDomain::caustic_photons;
+    const RngDomain domain = domain_override ? *domain_override
+                             : pass == PhotonPass::global ? RngDomain::global_photons
+                                                          : RngDomain::caustic_photons;
     std::vector<MediumStack> start_media(scene.lights.size());
     if (scene.effects.media.enabled)
         for (std::size_t i = 0; i < scene.lights.size(); ++i) start_media[i] = light_media(scene, i);

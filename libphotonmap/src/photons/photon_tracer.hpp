@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace pm::detail {
@@ -28,9 +29,11 @@ struct TraceStats {
 };
 
 // Deterministic for a seed whatever the thread count: photon i draws from its
-// own random stream and results are concatenated in photon order.
+// own random stream and results are concatenated in photon order. `domain`
+// overrides the pass's own random streams (photons traced for another use).
 std::vector<Photon> trace_photons(const SceneData& scene, PhotonPass pass, std::uint64_t emitted,
                                   int max_depth, const BsdfOptions& bsdf, std::uint64_t seed, const ProgressCallback& progress,
-                                  const CancelToken* cancel, TraceStats* stats = nullptr);
+                                  const CancelToken* cancel, TraceStats* stats = nullptr,
+                                  std::optional<RngDomain> domain = std::nullopt);
 
 } // namespace pm::detail

@@ -58,9 +58,15 @@ glm::vec3 Integrator::cached_caustic_irradiance(const Surface& s) const {
     const glm::vec3 n = s.ng_facing();
     if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this block asked nearby
     float radius = 0.0f;
-    const auto v = cache->lookup(s.p, n, fill, &radius);
-    // No record near: no caustic photon within the radius, so the estimate is 0 too.
-    if (!v) return glm::vec3(0.0f);
+    bool none_near = false;
+    const auto v = cache->lookup(s.p, n, fill, &radius, &none_near);
+    // No record near: nor, nearly always, a caustic photon within the radius
+    // (the records' sites follow the photons' density at a quarter of it), so
+    // the estimate is 0 too, or a few photons' worth at a caustic's fringe.
+    if (!v && none_near) return glm::vec3(0.0f);
+    // Records too sparse here for their blend (beyond a caustic's edge), or
+    // on surfaces facing elsewhere: the estimate itself.
+    if (!v) return caustic_irradiance(s);
     LookupMemo::keep(cache, s.p, n, radius, *v);
     return *v;
 }

@@ -22,7 +22,9 @@ enum class RngDomain : std::uint64_t {
     global_photon_rounding = 7, caustic_photon_rounding = 8, irradiance_rounding = 9,
     // Samples a frame's error estimate takes at probe pixels, and the extra
     // rounds a stopping rule adds: streams apart from the image's first passes.
-    error_probes = 10, sample_rounds = 11
+    error_probes = 10, sample_rounds = 11,
+    // Photons traced only for where the caustic records sit (cache/map_caches.hpp).
+    caustic_record_sites = 12
 };
 
 // PCG32 (O'Neill): small state, good statistics, cheap to seed per path.
