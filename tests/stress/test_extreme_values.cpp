@@ -113,7 +113,11 @@ TEST(ExtremeValues, DiffusePlusSpecularExactlyOneNeverGains) {
     // so the stored power is Phi x max_depth (in expectation: the glTF base's
     // reciprocal scaling makes one diffuse bounce carry (1 - A(mu_i)) / (1 - A_avg)
     // of the power, at most (1 - F0) / (1 - F0 - (1 - F0) / 21) = 1.05 here,
-    // so a photon's power is bounded by 1.05^depth, not by its start).
+    // so a photon's power is bounded by 1.05^depth, not by its start). A stored
+    // photon also carries that factor for its own arrival (so that estimates
+    // read the lobe), whose mean over a uniform field's arrivals is 1: the
+    // box's field is uniform to within what the light's first bounces leave,
+    // +0.3 % here, so the stored power is held to 1 %.
     pm::test::GltfBuilder b;
     const int m = b.raw_material({{"pbrMetallicRoughness",
                                    {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.5}, {"roughnessFactor", 0.0}}},
@@ -126,8 +130,8 @@ TEST(ExtremeValues, DiffusePlusSpecularExactlyOneNeverGains) {
     ASSERT_TRUE(pm::stress::photons_ok(*maps));
     const double phi = 4.0 * M_PI;
     const double stored = pm::stress::stored_power(maps->data().global).x;
-    EXPECT_LE(stored, phi * 20 * (1.0 + 2e-3));
-    EXPECT_GE(stored, phi * 20 * 0.998);
+    EXPECT_LE(stored, phi * 20 * (1.0 + 1e-2));
+    EXPECT_GE(stored, phi * 20 * 0.99);
     const double per_bounce = 0.96 / (1.0 - (0.04 + 0.96 / 21.0));
     EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0 * std::pow(per_bounce, 20)));
     const pm::Frame f = pm::render(*scene, *maps, scene->camera(0), pm::stress::small_render(8, 1, 4));
@@ -198,7 +202,9 @@ TEST(ExtremeValues, FactorsAboveOneInAFileAreClampedOrRefused) {
     const pm::Material& mat = scene->materials()[0];
     for (int c = 0; c < 3; ++c) EXPECT_LE(mat.nominal.d[c] + mat.nominal.s[c] + mat.nominal.t[c], 1.0f);
     const double phi = 4.0 * M_PI;
-    EXPECT_LE(pm::stress::stored_power(maps->data().global).x, phi * 20 * (1.0 + 2e-3));
+    // Stored photons carry the diffuse lobe's arrival factor, 1 on average over
+    // a uniform field (see DiffusePlusSpecularExactlyOneNeverGains): 1 %.
+    EXPECT_LE(pm::stress::stored_power(maps->data().global).x, phi * 20 * (1.0 + 1e-2));
     // F0 = 0.25 (ior 3): one diffuse bounce carries at most 0.75 / (1 - 0.25 - 0.75 / 21) of the power.
     const double per_bounce = 0.75 / (1.0 - (0.25 + 0.75 / 21.0));
     EXPECT_LE(pm::stress::max_photon_power(maps->data().global), float(phi / 10'000.0 * std::pow(per_bounce, 20)));
