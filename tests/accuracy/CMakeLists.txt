@@ -12,6 +12,7 @@ add_executable(accuracy_tests
   test_media.cpp
   test_mixed_furnace.cpp
   test_refraction.cpp
+  test_two_sided_plane.cpp
   test_reference_scenes.cpp
 )
 target_link_libraries(accuracy_tests PRIVATE photonmap nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -24,8 +24,9 @@ struct EstimateQuery {
     std::size_t exclude = std::size_t(-1); // a slot of the store
 };
 
-// Irradiance E (W/m^2) at the query. Photons that arrived from behind the
-// query's surface, or lie on a surface facing another way, are rejected.
+// Irradiance E (W/m^2) at the query from the k nearest photons that count:
+// those that arrived from behind the query's surface, or lie on a surface
+// facing another way, are neither summed nor counted towards k.
 // When fewer than k photons lie within max_radius the disc is the full
 // max_radius one, so sparse regions are not inflated; r never reaches 0.
 // An estimate at a stored photon must exclude that photon (EstimateQuery::
