@@ -16,7 +16,7 @@ void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vect
             sites.push_back({maps.global.position(slot), maps.global.normal(slot)});
         }
         maps.gather_cache = std::make_unique<RecordCache>(
-            sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f}, kGatherRecordLeafSize);
+            sites, RecordLookup{kGatherRecordBlend, maps.global_radius, 0.8f, 0.95f, false, 0.0f, true}, kGatherRecordLeafSize);
     }
     if (maps.has_caustic() && !caustic_sites.empty()) {
         // Made for the default caustic estimate; a render asking for another

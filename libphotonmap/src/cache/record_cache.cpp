@@ -22,6 +22,7 @@ RecordCache::RecordCache(const std::vector<RecordSite>& sites, const RecordLooku
     for (std::size_t slot = 0; slot < sites.size(); ++slot)
         m_normals[slot] = encode_octahedral(sites[slot_to_input[slot]].normal);
     m_ids = std::move(slot_to_input);
+    if (lookup.directional) m_dirs = std::make_unique<std::atomic<std::uint32_t>[]>(m_size);
     if (lookup.area_weights && m_size > 0 && lookup.max_radius > 0.0f) {
         // Each record's k-th nearest fellow (its own tree's k + 1 nearest include itself).
         const std::size_t k = std::min(lookup.k, kMaxK);
@@ -48,7 +49,8 @@ RecordCache::RecordCache(const std::vector<RecordSite>& sites, const RecordLooku
 
 std::size_t RecordCache::bytes() const {
     std::size_t b = sizeof(*this) + m_size * sizeof(std::atomic<std::uint64_t>) +
-                    (m_normals.capacity() + m_ids.capacity()) * sizeof(std::uint32_t) + m_area.capacity() * sizeof(float);
+                    (m_normals.capacity() + m_ids.capacity()) * sizeof(std::uint32_t) + m_area.capacity() * sizeof(float) +
+                    (m_dirs ? m_size * sizeof(std::atomic<std::uint32_t>) : 0);
     if (m_own_tree) b += m_own_tree->bytes();
     return b;
 }

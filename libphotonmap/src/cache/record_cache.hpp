@@ -32,6 +32,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace pm::detail {
@@ -39,6 +40,16 @@ namespace pm::detail {
 struct RecordSite {
     glm::vec3 position;
     glm::vec3 normal; // unit, facing the side the record shades
+};
+
+// What a directional record's fill returns: its irradiance about its normal
+// and the direction of its vector irradiance D = int L w dw (unit), so that
+// a shading normal tilted from the record's is served to first order:
+// E(n_s) = E (n_s . d) / (n . d), exact while no light arrives from below
+// n_s's horizon (RecordLookup::directional).
+struct RecordValue {
+    glm::vec3 value{0.0f};
+    glm::vec3 direction{0.0f};
 };
 
 struct RecordLookup {
@@ -59,6 +70,9 @@ struct RecordLookup {
     // records all lie inside it, and a blend of them would carry its light
     // outwards.
     float max_spread = 0.0f;
+    // Records carry their vector irradiance's direction (RecordValue), and a
+    // lookup given a shading normal turns each record to it.
+    bool directional = false;
 };
 
 class RecordCache {
@@ -89,13 +103,29 @@ public:
     // maps). nullopt when no record lies near enough facing the same way.
     // `blend_radius`, when given, receives the radius the blend's weights fall to 0 at;
     // `none_near`, whether nullopt meant that no record lies within max_radius.
+    // `shading`, for directional records: the shading normal each record is
+    // turned to (the normal of the surface being shaded, if not given). Fill
+    // returns RecordValue for directional records.
     template <class Fill>
     std::optional<glm::vec3> lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill,
-                                    float* blend_radius = nullptr, bool* none_near = nullptr) const;
+                                    float* blend_radius = nullptr, bool* none_near = nullptr,
+                                    const glm::vec3* shading = nullptr) const;
 
-    // The value of one record, filled with fill(index) when missing.
+    // The value of one record, filled with fill(index) when missing; with
+    // `direction`, a directional record's direction too.
     template <class Fill>
-    glm::vec3 value(std::uint32_t index, Fill&& fill) const;
+    glm::vec3 value(std::uint32_t index, Fill&& fill, glm::vec3* direction = nullptr) const;
+
+    // Directional records: each one's vector irradiance is rebuilt from its
+    // value's luminance Y and direction d as Y (n + d_t / (n . d)), d_t the
+    // part of d along the surface, with n . d held to at least kMinDirCos
+    // (light all but along the horizon says little of how it falls on a
+    // tilted normal); the blend averages them with the values'
+    // weights and turns the blended value by max(0, ns . D) / Y (at most
+    // kMaxTurn). Blending first keeps one record's noisy direction from
+    // reaching the clamps on its own.
+    static constexpr float kMinDirCos = 0.05f;
+    static constexpr float kMaxTurn = 4.0f;
 
 private:
     using Code = PackedRgb62;
@@ -112,26 +142,42 @@ private:
     std::vector<std::uint32_t> m_normals; // octahedral, in slot order
     std::vector<std::uint32_t> m_ids;     // place in the sites, in slot order
     std::vector<float> m_area;            // RecordLookup::area_weights, in slot order
+    // RecordLookup::directional: each record's direction (octahedral), written
+    // before its value word is published.
+    std::unique_ptr<std::atomic<std::uint32_t>[]> m_dirs;
 };
 
 template <class Fill>
-glm::vec3 RecordCache::value(std::uint32_t index, Fill&& fill) const {
+glm::vec3 RecordCache::value(std::uint32_t index, Fill&& fill, glm::vec3* direction) const {
     std::atomic<std::uint64_t>& slot = m_slots[index];
     const std::uint64_t stored = slot.load(std::memory_order_acquire);
-    if (stored & kReady) return Code::decode(stored, kBase);
+    if (stored & kReady) {
+        if (direction) *direction = m_dirs ? decode_octahedral(m_dirs[index].load(std::memory_order_relaxed)) : glm::vec3(0.0f);
+        return Code::decode(stored, kBase);
+    }
     // Another thread may be filling the same record: both compute the same
     // value (it depends on the index only), the first one stores it. The
     // filler returns the rounded value too, so a frame that fills a record
     // sees exactly what later frames read.
-    std::uint64_t word = Code::encode(fill(index), kBase, glm::vec3(0.5f)) | kReady;
+    glm::vec3 v;
+    if constexpr (std::is_same_v<std::decay_t<decltype(fill(index))>, RecordValue>) {
+        const RecordValue r = fill(index);
+        v = r.value;
+        // The same bits from every filler, so a race stores the same word.
+        if (m_dirs) m_dirs[index].store(encode_octahedral(r.direction), std::memory_order_relaxed);
+    } else {
+        v = fill(index);
+    }
+    std::uint64_t word = Code::encode(v, kBase, glm::vec3(0.5f)) | kReady;
     std::uint64_t expected = 0;
     if (!slot.compare_exchange_strong(expected, word, std::memory_order_acq_rel)) word = expected;
+    if (direction) *direction = m_dirs ? decode_octahedral(m_dirs[index].load(std::memory_order_relaxed)) : glm::vec3(0.0f);
     return Code::decode(word, kBase);
 }
 
 template <class Fill>
 std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3& n, Fill&& fill,
-                                             float* blend_radius, bool* none_near) const {
+                                             float* blend_radius, bool* none_near, const glm::vec3* shading) const {
     thread_local std::vector<Neighbor> found;
     const float max_r2 = m_lookup.max_radius * m_lookup.max_radius;
     const std::size_t k = std::min(m_lookup.k, kMaxK);
@@ -148,8 +194,9 @@ std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3
     const float inv_r = 1.0f / std::sqrt(std::max(r2, 1e-30f));
     if (blend_radius) *blend_radius = std::sqrt(r2);
     const float inv_cos = 1.0f / (m_lookup.full_cos - m_lookup.min_cos);
-    glm::vec3 sum(0.0f);
+    glm::vec3 sum(0.0f), vector(0.0f);
     float wsum = 0.0f, plain = 0.0f; // plain: without the area weights, for the cut-off
+    float luminance = 0.0f;          // directional records: the blend's Y, beside its vector irradiance
     // A fill may run another lookup on this thread: work on a copy.
     std::array<Neighbor, kMaxK + 1> near;
     const std::size_t count = std::min(found.size(), near.size());
@@ -161,13 +208,27 @@ std::optional<glm::vec3> RecordCache::lookup(const glm::vec3& p, const glm::vec3
         const float wn = std::clamp((glm::dot(normal(nb.index), n) - m_lookup.min_cos) * inv_cos, 0.0f, 1.0f);
         if (!(wd * wn > 0.0f)) continue;
         const float w = wd * wn * (m_area.empty() ? 1.0f : m_area[nb.index]);
-        sum += w * value(nb.index, fill);
+        if (m_dirs) {
+            glm::vec3 d;
+            const glm::vec3 v = value(nb.index, fill, &d);
+            const float y = (v.x + v.y + v.z) / 3.0f;
+            sum += w * v;
+            luminance += w * y;
+            // Y (n + d_t / (n . d)): its component along the record's normal is Y exactly.
+            const glm::vec3 rn = normal(nb.index);
+            const float nd = glm::dot(rn, d);
+            vector += (w * y) * (rn + (d - nd * rn) / std::max(nd, kMinDirCos));
+        } else {
+            sum += w * value(nb.index, fill);
+        }
         wsum += w;
         plain += wd * wn;
     }
     if (!(plain > 1e-6f) || !(wsum > 0.0f)) return std::nullopt;
     if (m_lookup.max_spread > 0.0f && !m_area.empty() && r2 > m_lookup.max_spread * max_r2 * (wsum / plain))
         return std::nullopt;
+    if (m_dirs && luminance > 0.0f)
+        return sum / wsum * std::clamp(glm::dot(shading ? *shading : n, vector) / luminance, 0.0f, kMaxTurn);
     return sum / wsum;
 }
 

@@ -217,22 +217,30 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, MediumStack med
     return glm::vec3(0.0f);
 }
 
-glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const {
+glm::vec3 Integrator::gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng,
+                                        glm::vec3* direction) const {
+    if (direction) *direction = s.ns_facing();
     if (!m_plan[Layer::indirect] || !m_maps.has_global() || rays <= 0) return glm::vec3(0.0f);
     // Irradiance (view-independent, so the world-space record cache can hold it):
     // cosine-distributed rays, E = pi mean(L). The diffuse lobe's albedo at the
     // shading point turns it into radiance.
     const Frame3 frame(s.ns_facing());
     const glm::vec3 ng = s.ng_facing();
-    glm::vec3 sum(0.0f);
+    glm::vec3 sum(0.0f), vector(0.0f);
     for (int i = 0; i < rays; ++i) {
         glm::vec2 u(rng.uniform(), rng.uniform());
         u = stratify(i, rays, u);
         glm::vec3 dir = frame.to_world(square_to_cosine_hemisphere(u));
         // Keep it above the geometric surface, where the shading normal tilts away.
         if (glm::dot(dir, ng) <= 0.0f) dir = reflect(dir, ng);
-        sum += follow_gather(spawn(s, glm::normalize(dir)), medium, rng);
+        dir = glm::normalize(dir);
+        const glm::vec3 l = follow_gather(spawn(s, dir), medium, rng);
+        sum += l;
+        // D = int L w dw from cosine samples: L w / cos (held off the horizon,
+        // where 1 / cos has no bounded variance), weighed by luminance.
+        if (direction) vector += (l.x + l.y + l.z) * dir / std::max(glm::dot(dir, frame.n), 0.03f);
     }
+    if (direction && glm::dot(vector, vector) > 0.0f) *direction = glm::normalize(vector);
     return sum * (kPi / float(rays));
 }
 

@@ -96,8 +96,11 @@ private:
     Direct direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples, int glossy_samples,
                         const MediumStack& medium, Rng& rng) const;
     glm::vec3 caustic_irradiance(const Surface& s) const;
-    // Indirect diffuse irradiance: cosine-distributed final-gather rays.
-    glm::vec3 gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const;
+    // Indirect diffuse irradiance: cosine-distributed final-gather rays about
+    // the shading normal. `direction`, when given, receives the direction of
+    // the vector irradiance (unit; the normal when nothing arrives).
+    glm::vec3 gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng,
+                                glm::vec3* direction = nullptr) const;
     // Radiance a gather ray brings back: at each hit the d/s/t roulette of the
     // photon tracer picks the irradiance lookup (d) or a continuation (s, t).
     glm::vec3 follow_gather(Ray ray, MediumStack medium, Rng& rng) const;
@@ -122,7 +125,7 @@ private:
     // record caches when the plan allows, else the per-sample estimates above.
     glm::vec3 cached_caustic_irradiance(const Surface& s) const;
     glm::vec3 cached_gather_irradiance(const Surface& s, int rays, const MediumStack& medium, Rng& rng) const;
-    glm::vec3 gather_record(std::uint32_t index) const;
+    RecordValue gather_record(std::uint32_t index) const;
 
     const SceneData& m_scene;
     const PhotonMapsData& m_maps;

@@ -13,7 +13,7 @@
 
 namespace pm::detail {
 
-glm::vec3 Integrator::gather_record(std::uint32_t index) const {
+RecordValue Integrator::gather_record(std::uint32_t index) const {
     const RecordSite site = m_maps.gather_cache->site(index);
     Surface s;
     s.p = site.position;
@@ -22,19 +22,32 @@ glm::vec3 Integrator::gather_record(std::uint32_t index) const {
     Rng rng(m_maps.settings.seed, RngDomain::gather_records, m_maps.gather_cache->id(index));
     // A record knows only its point: its medium (a diffuse object inside glass) is found by a walk.
     const MediumStack medium = m_media ? media_at(m_scene, offset_ray_origin(s.p, s.ng)) : MediumStack{};
-    return gather_irradiance(s, kGatherRecordRays, medium, rng);
+    RecordValue out;
+    out.value = gather_irradiance(s, kGatherRecordRays, medium, rng, &out.direction);
+    return out;
 }
 
 glm::vec3 Integrator::cached_gather_irradiance(const Surface& s, int rays, const MediumStack& medium,
                                                 Rng& rng) const {
-    if (m_plan.record_caches && m_maps.gather_cache && m_plan[Layer::indirect]) {
+    // Records are gathered about their photon's geometric normal and turned to
+    // the shading normal to first order (RecordValue). That is exact while no
+    // light arrives from below the tilted horizon; under light from low down
+    // one side (a floor lit by a wall) it was 1-1.5 % off at 3 degrees and
+    // 1-3 % at 6 against the gather here, so beyond 2 degrees between the
+    // shading and the geometric normal (a normal map's bumps, a coarse mesh's
+    // interpolated normals) the sample gathers for itself.
+    constexpr float kMaxRecordTiltCos = 0.99939f; // cos 2 degrees
+    const glm::vec3 ns = s.ns_facing(), n = s.ng_facing();
+    if (m_plan.record_caches && m_maps.gather_cache && m_plan[Layer::indirect] &&
+        glm::dot(ns, n) >= kMaxRecordTiltCos) {
         const RecordCache* cache = m_maps.gather_cache.get();
-        const glm::vec3 n = s.ng_facing();
-        if (const auto kept = LookupMemo::find(cache, s.p, n)) return *kept; // this block asked nearby
+        // Kept by the shading normal, which the value depends on.
+        if (const auto kept = LookupMemo::find(cache, s.p, ns)) return *kept; // this block asked nearby
         float radius = 0.0f;
-        const auto v = cache->lookup(s.p, n, [this](std::uint32_t i) { return gather_record(i); }, &radius);
+        const auto v =
+            cache->lookup(s.p, n, [this](std::uint32_t i) { return gather_record(i); }, &radius, nullptr, &ns);
         if (v) {
-            LookupMemo::keep(cache, s.p, n, radius, *v);
+            LookupMemo::keep(cache, s.p, ns, radius, *v);
             return *v;
         }
     }
