@@ -33,3 +33,8 @@ if(PHOTONMAP_BUILD_TESTS)
       --json ${CMAKE_BINARY_DIR}/cost_grid_smoke.json)
   set_tests_properties(cost_grid_smoke PROPERTIES LABELS "bench" TIMEOUT 300)
 endif()
+
+# Progressive photon mapping against a reference: error (raw and net of the
+# reference's noise) after every pass, and region means with standard errors.
+add_executable(progressive_bench progressive_bench.cpp)
+target_link_libraries(progressive_bench PRIVATE photonmap nlohmann_json::nlohmann_json)

@@ -64,6 +64,7 @@ add_library(photonmap SHARED
   src/render/lookup_memo.cpp
   src/render/photon_map_error.cpp
   src/render/render.cpp
+  src/render/progressive.cpp
   src/scene/effects_analysis.cpp
   src/scene/medium_probe.cpp
   src/scene/environment_light.cpp

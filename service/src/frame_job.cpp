@@ -33,6 +33,7 @@ int severity(pm::StopRule r) {
     case pm::StopRule::round_limit: return 2;
     case pm::StopRule::error_floor: return 3;
     case pm::StopRule::time_budget: return 4;
+    case pm::StopRule::caller: return 5;
     }
     return 0;
 }

@@ -53,6 +53,7 @@ enum class StopRule {
     time_budget,  // another round would have passed RenderOptions::time_budget
     error_floor,  // the photon-map error alone is above the target: more samples cannot reach it
     round_limit,  // the rounds' cap (RenderOptions::max_rounds) before the target
+    caller,       // the caller's callback asked to stop (progressive rendering)
 };
 const char* to_string(StopRule r);
 
@@ -75,6 +76,7 @@ struct Frame {
     ErrorEstimate error;
     StopRule stopped_by = StopRule::samples;
     int rounds = 1; // sampling rounds taken (more than 1 only under a stopping rule)
+    int passes = 1; // photon passes averaged (more than 1 only from render_progressive)
 
     bool has(Layer l) const { return layers[std::size_t(l)].has_value(); }
     const Image& layer(Layer l) const; // throws pm::Error when absent

@@ -20,6 +20,10 @@ struct BuildOptions {
     ProgressCallback progress;
     const CancelToken* cancel = nullptr;
     ThreadSettings threads;
+    // Allocate the world-space record caches (and trace the caustic records'
+    // sites). Off for maps that are only read without them
+    // (RenderOptions::record_caches = false), e.g. progressive passes.
+    bool record_caches = true;
 };
 
 struct PhotonMapStats {

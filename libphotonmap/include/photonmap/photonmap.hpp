@@ -16,6 +16,7 @@
 #include <photonmap/material.hpp>
 #include <photonmap/photon_maps.hpp>
 #include <photonmap/progress.hpp>
+#include <photonmap/progressive.hpp>
 #include <photonmap/quality.hpp>
 #include <photonmap/render.hpp>
 #include <photonmap/scene.hpp>

@@ -6,6 +6,8 @@
 #include <photonmap/progress.hpp>
 #include <photonmap/settings.hpp>
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -35,6 +37,18 @@ struct RenderOptions {
     // caustic irradiance at caustic photons). Off: every sample gathers and
     // estimates itself, as before the caches (for comparisons).
     bool record_caches = true;
+    // Jensen's approximate evaluation where a rough glossy lobe is seen
+    // through another rough lobe: the global map's irradiance times the
+    // lobes' albedo / pi instead of a recursion. Exact only where the incident
+    // field is uniform, and that bias does not shrink with the photon radii,
+    // so progressive rendering turns it off.
+    bool approximate_glossy = true;
+    // The adaptive pass's choice made elsewhere: one flag per pixel of the
+    // region (row-major); a flagged pixel takes max_spp - spp more samples.
+    // Unset, the choice comes from this frame's own first samples. A choice
+    // that does not depend on the samples it weighs keeps each pixel's mean
+    // unbiased (progressive passes take it from their first pass).
+    std::shared_ptr<const std::vector<std::uint8_t>> refine_mask;
     // Compute the `photons` view layer (a lookup per sample that only that
     // view needs). Off: the frame has no photons layer.
     bool photons_view = true;

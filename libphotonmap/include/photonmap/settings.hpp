@@ -26,6 +26,9 @@ struct PhotonSettings {
     double global_radius = 0.06;
     // Irradiance is precomputed at every n-th global photon (Christensen 1999
     // uses every 4th): 4x less precompute, a smaller lookup tree, same image.
+    // 0: no precompute; every lookup estimates from the photons themselves
+    // (the nearest point's value is a blur as wide as the points' spacing,
+    // which more passes of progressive rendering would not shrink).
     int irradiance_stride = 4;
     std::uint64_t seed = 1;
     // Multiple-scattering energy compensation of rough GGX lobes (Kulla-Conty):

@@ -47,6 +47,7 @@ const char* to_string(StopRule r) {
     case StopRule::time_budget: return "time_budget";
     case StopRule::error_floor: return "error_floor";
     case StopRule::round_limit: return "round_limit";
+    case StopRule::caller: return "caller";
     }
     return "samples";
 }

@@ -95,6 +95,8 @@ IrradiancePoints precompute_irradiance(const PhotonMapsData& data, const std::ve
 
 glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const {
     if (!has_global()) return glm::vec3(0.0f);
+    const EstimateQuery direct{p, normal, std::size_t(settings.global_k), global_radius};
+    if (irradiance.size() == 0) return estimate_irradiance(global, direct);
     thread_local std::vector<Neighbor> found;
     const float r2 = global_radius * global_radius;
     // The nearest point nearly always lies on the same surface: try it alone first.
@@ -107,8 +109,7 @@ glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3&
     // No precomputed point on this surface within the radius (a small or thin
     // object, a sparse corner): estimate from the photons directly. Nothing
     // farther is used: beyond the radius lies another room as often as not.
-    const EstimateQuery q{p, normal, std::size_t(settings.global_k), global_radius};
-    return estimate_irradiance(global, q);
+    return estimate_irradiance(global, direct);
 }
 
 } // namespace detail
@@ -142,15 +143,18 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
         if (st.global_built && settings.global_photons > 0) {
             data->global = detail::build_map(sd, detail::PhotonPass::global, settings.global_photons, settings,
                                              bsdf_options, options, st, &global_slot_of_input);
-            const auto t0 = Clock::now();
-            data->irradiance = detail::precompute_irradiance(*data, global_slot_of_input, options);
-            ++st.kd_trees_built;
-            st.irradiance_points = data->irradiance.size();
-            st.timings.push_back({"irradiance precompute", detail::seconds_since(t0)});
+            if (settings.irradiance_stride > 0) {
+                const auto t0 = Clock::now();
+                data->irradiance = detail::precompute_irradiance(*data, global_slot_of_input, options);
+                ++st.kd_trees_built;
+                st.irradiance_points = data->irradiance.size();
+                st.timings.push_back({"irradiance precompute", detail::seconds_since(t0)});
+            }
         }
         if (st.caustic_built && settings.caustic_photons > 0)
             data->caustic = detail::build_map(sd, detail::PhotonPass::caustic, settings.caustic_photons, settings,
                                               bsdf_options, options, st);
+        if (!options.record_caches) return;
         auto t0 = Clock::now();
         std::vector<detail::RecordSite> caustic_sites;
         if (data->has_caustic()) {

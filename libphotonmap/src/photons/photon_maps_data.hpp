@@ -31,7 +31,7 @@ struct PhotonMapsData {
     int caustic_cache_k = 0;
     double caustic_cache_radius = 0.0; // fraction of the scene diagonal, as in RenderSettings
 
-    bool has_global() const { return irradiance.size() > 0; }
+    bool has_global() const { return !global.empty(); }
     bool has_caustic() const { return !caustic.empty(); }
 
     // Irradiance at the nearest precomputed point on a surface facing like

@@ -313,7 +313,7 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
     const GltfBsdf bsdf(s, ray.dir, m_bsdf);
     const glm::vec3 beta = beta_in * tr / q;
     glm::vec3 l = emitted(s, ray, hit, origin);
-    if (origin.lobe_roughness >= kRoughLobe && bsdf.has_diffuse() && !bsdf.has_transmission() &&
+    if (m_plan.approximate_glossy && origin.lobe_roughness >= kRoughLobe && bsdf.has_diffuse() && !bsdf.has_transmission() &&
         (bsdf.glossy() || !bsdf.has_specular()) && m_plan[Layer::indirect]) {
         // Seen through a rough glossy lobe: the reflection of this point is blurred
         // over a wide cone, so its radiance is the global map's irradiance times
@@ -325,7 +325,8 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
         l += (a.d + a.s) * (1.0f / kPi) * m_maps.lookup_irradiance(s.p, s.ng_facing());
         return tr * l / q;
     }
-    if (depth >= 1 && bsdf.glossy() && bsdf.has_diffuse() && bsdf.roughness() >= kRoughLobe &&
+    if (m_plan.approximate_glossy && depth >= 1 && bsdf.glossy() && bsdf.has_diffuse() &&
+        bsdf.roughness() >= kRoughLobe &&
         m_plan[Layer::specular] && m_options.glossy != GlossyStrategy::bsdf) {
         // A rough glossy lobe seen through a sharper one (a wall in the copper
         // sphere): recursing here cost ~90 % of cornell-plastic's frame (a chain

@@ -54,6 +54,7 @@ struct LayerSample {
 struct RenderPlan {
     std::array<bool, kLayerCount> layers{};
     bool record_caches = false; // read/fill the maps' world-space caches (src/cache/)
+    bool approximate_glossy = true; // RenderOptions::approximate_glossy
     bool operator[](Layer l) const { return layers[std::size_t(l)]; }
     void plan(Layer l, bool on = true) { layers[std::size_t(l)] = on; }
 };

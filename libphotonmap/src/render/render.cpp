@@ -45,6 +45,7 @@ detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps, const R
     detail::RenderPlan p;
     for (const LayerInfo& l : kLayers) p.plan(l.id, has(l.source) && (!l.on_request || options.photons_view));
     p.record_caches = options.record_caches;
+    p.approximate_glossy = options.approximate_glossy;
     return p;
 }
 
@@ -89,6 +90,12 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     // Pixels keep their whole-frame coordinates (camera ray, sample streams);
     // only where they are written depends on the region.
     const PixelRegion region = checked_region(settings, options);
+    if (options.refine_mask &&
+        options.refine_mask->size() != std::size_t(region.width()) * std::size_t(region.height()))
+        throw SettingsError("refine_mask", "refine_mask: " + std::to_string(options.refine_mask->size()) +
+                                               " flags for a region of " +
+                                               std::to_string(std::size_t(region.width()) * region.height()) +
+                                               " pixels");
     const int rw = region.width(), rh = region.height();
 
     Frame frame;
@@ -225,8 +232,9 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     const float target = float(settings.adaptive_error);
     auto refine_pixel = [&](int x, int y) {
         const std::size_t i = grown_index(x, y);
-        bool refine = pass1_error[i] > target;
-        for (int dy = -1; dy <= 1 && !refine; ++dy)
+        const bool given = options.refine_mask != nullptr;
+        bool refine = given ? (*options.refine_mask)[out_pixel(x, y)] != 0 : pass1_error[i] > target;
+        for (int dy = -1; dy <= 1 && !refine && !given; ++dy)
             for (int dx = -1; dx <= 1 && !refine; ++dx) {
                 const int nx = x + dx, ny = y + dy;
                 if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;

@@ -13,7 +13,8 @@ void validate(const PhotonSettings& s) {
     if (s.max_depth < 1 || s.max_depth > 1000) throw SettingsError("max_depth", "max_depth must be in [1, 1000]");
     if (s.global_k < 1 || s.global_k > 10000) throw SettingsError("global_k", "global_k must be in [1, 10000]");
     if (!(s.global_radius > 0.0 && s.global_radius <= 1.0)) throw SettingsError("global_radius", "global_radius must be in (0, 1]");
-    if (s.irradiance_stride < 1) throw SettingsError("irradiance_stride", "irradiance_stride must be >= 1");
+    if (s.irradiance_stride < 0)
+        throw SettingsError("irradiance_stride", "irradiance_stride must be >= 0 (0: no precompute)");
     if (s.energy_compensation < 0 || s.energy_compensation > 1)
         throw SettingsError("energy_compensation", "energy_compensation must be 0 (off) or 1 (Kulla-Conty)");
 }
