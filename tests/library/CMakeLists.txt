@@ -22,6 +22,7 @@ add_executable(library_tests
   test_lookup_memo.cpp
   test_media.cpp
   test_photon_codes.cpp
+  test_progressive.cpp
   test_record_cache.cpp
   test_render_region.cpp
   test_russian_roulette.cpp

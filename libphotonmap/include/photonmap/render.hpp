@@ -49,6 +49,11 @@ struct RenderOptions {
     // that does not depend on the samples it weighs keeps each pixel's mean
     // unbiased (progressive passes take it from their first pass).
     std::shared_ptr<const std::vector<std::uint8_t>> refine_mask;
+    // Estimate Frame::error (probe pixels sampled twice more, some 5 % of a
+    // frame). Off, and without a stopping rule (which needs it), the error
+    // stays zero: progressive passes past the second take theirs from the
+    // passes' spread.
+    bool error_estimate = true;
     // Compute the `photons` view layer (a lookup per sample that only that
     // view needs). Off: the frame has no photons layer.
     bool photons_view = true;

@@ -193,6 +193,12 @@ PassInputs pass_inputs(const PassPlan& plan, const PhotonSettings& first, const 
     in.options.target_error = 0.0;
     in.options.time_budget = 0.0;
     in.options.refine_mask = std::move(mask);
+    // Many short passes shrink the radii sooner than a few long ones: the
+    // passes share the gather's samples among themselves.
+    in.render.gather_rays = std::max(1, settings.gather_rays / 4);
+    in.render.glossy_samples = settings.glossy_samples > 0 ? std::max(1, settings.glossy_samples / 4) : 0;
+    // Pass 2's own estimate stands in for the spread until there are two later passes.
+    in.options.error_estimate = plan.pass == 2;
     in.build.cancel = o.render.cancel;
     in.build.threads = o.render.threads;
     in.build.record_caches = false;

@@ -409,9 +409,12 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
         frame.error.rmse = std::hypot(frame.error.noise, frame.error.photon_map);
         return std::chrono::duration<double>(Clock::now() - tn).count();
     };
-    pick_probes();
-    double error_seconds = assess();
     const bool rules = options.target_error > 0.0 || options.time_budget > 0.0;
+    double error_seconds = 0.0;
+    if (options.error_estimate || rules) {
+        pick_probes();
+        error_seconds = assess();
+    }
     if (rules) {
         double last_round = std::chrono::duration<double>(Clock::now() - t0).count() * double(round_spp) /
                             std::max(1.0, double(std::max(spp, 1)));
