@@ -24,6 +24,16 @@ struct BuildOptions {
     // sites). Off for maps that are only read without them
     // (RenderOptions::record_caches = false), e.g. progressive passes.
     bool record_caches = true;
+    // Gather records at every n-th global photon (0: the default, 16). Their
+    // blend blurs over some 9 records' spacing; progressive passes shrink it
+    // with the photon radius so that the blur goes as the radius does.
+    std::size_t gather_record_stride = 0;
+    // Final-gather rays per gather record (0: the default, 64). Progressive
+    // passes take fewer: their records' noise averages over the passes.
+    int gather_record_rays = 0;
+    // Caustic records (a trace of their own for their sites). They serve only
+    // the default caustic estimate, which progressive passes do not use.
+    bool caustic_records = true;
 };
 
 struct PhotonMapStats {

@@ -7,11 +7,12 @@
 namespace pm::detail {
 
 void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vector<std::uint32_t>& global_slot_of_input,
-                     const std::vector<RecordSite>& caustic_sites) {
+                     const std::vector<RecordSite>& caustic_sites, std::size_t gather_stride) {
     if (maps.has_global()) {
+        const std::size_t stride = gather_stride > 0 ? gather_stride : kGatherRecordStride;
         std::vector<RecordSite> sites;
-        sites.reserve(maps.global.size() / kGatherRecordStride + 1);
-        for (std::size_t i = 0; i < maps.global.size(); i += kGatherRecordStride) {
+        sites.reserve(maps.global.size() / stride + 1);
+        for (std::size_t i = 0; i < maps.global.size(); i += stride) {
             const std::uint32_t slot = global_slot_of_input[i];
             sites.push_back({maps.global.position(slot), maps.global.normal(slot)});
         }

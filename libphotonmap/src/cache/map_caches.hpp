@@ -38,7 +38,8 @@ constexpr float kCausticRecordSpread = 2.0f;
 // (PhotonStore), so that records sit at the same photons, and seed the same
 // streams, whatever shape float rounding gave the tree. `caustic_sites`:
 // where the caustic records sit (the photons of the sites' own trace).
+// `gather_stride`: gather records at every n-th global photon (0: kGatherRecordStride).
 void make_map_caches(PhotonMapsData& maps, float scene_diagonal, const std::vector<std::uint32_t>& global_slot_of_input,
-                     const std::vector<RecordSite>& caustic_sites);
+                     const std::vector<RecordSite>& caustic_sites, std::size_t gather_stride = 0);
 
 } // namespace pm::detail

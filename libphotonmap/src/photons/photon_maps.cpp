@@ -121,6 +121,7 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
     const detail::SceneData& sd = scene.data();
     auto data = std::make_unique<detail::PhotonMapsData>();
     data->settings = settings;
+    if (options.gather_record_rays > 0) data->gather_record_rays = options.gather_record_rays;
     data->global_radius = float(settings.global_radius) * std::max(sd.bounds.diagonal(), 1e-30f);
     PhotonMapStats& st = data->stats;
     const Effects& fx = sd.effects;
@@ -157,7 +158,7 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
         if (!options.record_caches) return;
         auto t0 = Clock::now();
         std::vector<detail::RecordSite> caustic_sites;
-        if (data->has_caustic()) {
+        if (data->has_caustic() && options.caustic_records) {
             const std::vector<detail::Photon> sites = detail::trace_photons(
                 sd, detail::PhotonPass::caustic, settings.caustic_photons / detail::kCausticSiteStride,
                 settings.max_depth, bsdf_options, settings.seed, {}, options.cancel, nullptr,
@@ -165,7 +166,8 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
             caustic_sites.reserve(sites.size());
             for (const detail::Photon& ph : sites) caustic_sites.push_back({ph.position, ph.normal});
         }
-        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f), global_slot_of_input, caustic_sites);
+        detail::make_map_caches(*data, std::max(sd.bounds.diagonal(), 1e-30f), global_slot_of_input, caustic_sites,
+                                options.gather_record_stride);
         st.timings.push_back({"record caches", detail::seconds_since(t0)});
     });
     return std::make_shared<const PhotonMaps>(std::move(data));

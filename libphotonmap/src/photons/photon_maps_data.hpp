@@ -27,6 +27,7 @@ struct PhotonMapsData {
     //   (kCausticSiteStride), for the caustic_k / caustic_radius it was made for
     //   (other settings estimate per sample).
     std::unique_ptr<RecordCache> gather_cache;
+    int gather_record_rays = 64; // final-gather rays per record (BuildOptions)
     std::unique_ptr<RecordCache> caustic_cache;
     int caustic_cache_k = 0;
     double caustic_cache_radius = 0.0; // fraction of the scene diagonal, as in RenderSettings

@@ -23,7 +23,7 @@ RecordValue Integrator::gather_record(std::uint32_t index) const {
     // A record knows only its point: its medium (a diffuse object inside glass) is found by a walk.
     const MediumStack medium = m_media ? media_at(m_scene, offset_ray_origin(s.p, s.ng)) : MediumStack{};
     RecordValue out;
-    out.value = gather_irradiance(s, kGatherRecordRays, medium, rng, &out.direction);
+    out.value = gather_irradiance(s, m_maps.gather_record_rays, medium, rng, &out.direction);
     return out;
 }
 

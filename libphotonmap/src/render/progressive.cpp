@@ -3,6 +3,7 @@
 #include <photonmap/progressive.hpp>
 #include <photonmap/scene.hpp>
 
+#include "../cache/map_caches.hpp"
 #include "../sampling/rng.hpp"
 
 #include <algorithm>
@@ -187,21 +188,28 @@ PassInputs pass_inputs(const PassPlan& plan, const PhotonSettings& first, const 
     in.render.caustic_radius = settings.caustic_radius * plan.radius_scale;
     in.options = o.render;
     in.options.progress = nullptr;
-    in.options.record_caches = false;
+    // Gather records, with their spacing shrunk as the disc is (records per
+    // disc kept), so that their blend's blur goes as the radius does; they
+    // cost less per pass than the per-sample gather's noise does.
+    in.options.record_caches = true;
     in.options.approximate_glossy = false;
     in.options.aux_layers = false;
     in.options.target_error = 0.0;
     in.options.time_budget = 0.0;
     in.options.refine_mask = std::move(mask);
     // Many short passes shrink the radii sooner than a few long ones: the
-    // passes share the gather's samples among themselves.
+    // passes share the gather's and glossy lobes' samples among themselves.
     in.render.gather_rays = std::max(1, settings.gather_rays / 4);
     in.render.glossy_samples = settings.glossy_samples > 0 ? std::max(1, settings.glossy_samples / 4) : 0;
     // Pass 2's own estimate stands in for the spread until there are two later passes.
     in.options.error_estimate = plan.pass == 2;
     in.build.cancel = o.render.cancel;
     in.build.threads = o.render.threads;
-    in.build.record_caches = false;
+    in.build.record_caches = true;
+    in.build.caustic_records = false;
+    in.build.gather_record_rays = std::max(1, detail::kGatherRecordRays / 4);
+    const double records_per_disc = double(detail::kGatherRecordStride) * plan.radius_scale * plan.radius_scale;
+    in.build.gather_record_stride = std::size_t(std::max(1.0, std::round(records_per_disc * plan.photon_scale)));
     return in;
 }
 
