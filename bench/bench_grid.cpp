@@ -50,6 +50,7 @@ std::vector<Config> full_grid() {
     // The quality presets as pm::apply_quality sets them (adaptive sampling included).
     int q = 0;
     for (const std::string& name : pm::quality_names()) {
+        if (pm::is_progressive_quality(name)) continue; // one frame per configuration here
         Config c{"quality=" + name, "quality", double(q++), {}, {}};
         pm::apply_quality(name, c.photons, c.render);
         g.push_back(c);

@@ -110,8 +110,6 @@ int main(int argc, char** argv) try {
         passes.push_back({{"pass", f.passes},
                           {"elapsed_s", r.elapsed + build_seconds},
                           {"pass_s", r.pass_seconds},
-                          {"global_k", r.plan.global_k},
-                          {"caustic_k", r.plan.caustic_k},
                           {"radius_scale", r.plan.radius_scale},
                           {"rmse", e},
                           {"rmse_net", net_of(e, residual)},

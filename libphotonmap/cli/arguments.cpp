@@ -213,6 +213,13 @@ const std::vector<std::pair<std::string, std::vector<Flag>>>& render_flags() {
               [](RenderCommand& rc, auto& f, auto& v) { rc.target_error = parse_float(f, v, 0.0f, 1e6f, "(0, 1e6]"); }},
              {"--time-budget", "S", "stop adding rounds when the next would end past S seconds of rendering",
               [](RenderCommand& rc, auto& f, auto& v) { rc.time_budget = parse_float(f, v, 0.0f, 1e6f, "(0, 1e6]"); }},
+             {"--passes", "N", "with --quality converge: at most N progressive passes (default: until "
+                               "--time-budget or --target-error; without any, a budget of 120 s)",
+              [](RenderCommand& rc, auto& f, auto& v) { 
+                  const long n = parse_count(f, v, "a pass count of at least 1");
+                  if (n < 1 || n > 1'000'000) throw SettingsError(f + ": '" + v + "' is not a pass count in [1, 1000000]");
+                  rc.passes = int(n);
+              }},
          }},
         {"Comparison",
          {
@@ -327,7 +334,10 @@ Command parse_arguments(int argc, char** argv) {
     RenderCommand rc;
     // A preset sets the baseline wherever --quality appears; other flags override it.
     for (std::size_t i = 1; i + 1 < args.size(); ++i)
-        if (args[i] == "--quality") apply_quality(args[i + 1], rc.photons, rc.render);
+        if (args[i] == "--quality") {
+            apply_quality(args[i + 1], rc.photons, rc.render);
+            rc.progressive = is_progressive_quality(args[i + 1]);
+        }
     for (std::size_t i = 1; i < args.size(); ++i) {
         const std::string& a = args[i];
         if (const Flag* f = find_flag(a)) {
@@ -351,6 +361,9 @@ Command parse_arguments(int argc, char** argv) {
     if ((rc.look.eye.has_value()) != (rc.look.target.has_value()))
         throw SettingsError("--eye and --target go together");
     if (rc.look.up && !rc.look.eye) throw SettingsError("--up needs --eye and --target");
+    if (rc.passes > 0 && !rc.progressive) throw SettingsError("--passes needs --quality converge");
+    if (rc.progressive && !rc.path.empty())
+        throw SettingsError("--quality converge renders one frame; --path renders each pose once (use another quality)");
     validate(rc.photons);
     validate(rc.render);
     cmd.render = rc;

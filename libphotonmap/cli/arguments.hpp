@@ -37,7 +37,9 @@ struct RenderCommand {
     bool quiet = false;
     bool estimate_only = false; // --estimate: print the cost model's prediction and exit
     double target_error = 0.0;  // --target-error (RenderOptions)
-    double time_budget = 0.0;   // --time-budget (RenderOptions)
+    double time_budget = 0.0;   // --time-budget (RenderOptions, or the passes' budget)
+    bool progressive = false;   // --quality converge: render_progressive
+    int passes = 0;             // --passes (ProgressiveOptions::max_passes)
 };
 
 struct InfoCommand {

@@ -97,11 +97,11 @@ void print_estimate(const pm::CostEstimate& e, const pm::WorkProfile& w, FILE* o
 }
 
 void print_error(const pm::Frame& frame, FILE* out) {
-    std::fprintf(out, "error estimate: rmse %.5f (noise %.5f, photon maps %.5f; %llu probe pixels), %d round%s, "
-                      "stopped by %s\n",
+    std::fprintf(out, "error estimate: rmse %.5f (noise %.5f, photon maps %.5f; %llu probe pixels), %d round%s, ",
                  frame.error.rmse, frame.error.noise, frame.error.photon_map,
-                 (unsigned long long)frame.error.probe_pixels, frame.rounds, frame.rounds == 1 ? "" : "s",
-                 pm::to_string(frame.stopped_by));
+                 (unsigned long long)frame.error.probe_pixels, frame.rounds, frame.rounds == 1 ? "" : "s");
+    if (frame.passes > 1) std::fprintf(out, "%d passes, ", frame.passes);
+    std::fprintf(out, "stopped by %s\n", pm::to_string(frame.stopped_by));
 }
 
 void print_comparison(const pm::cli::RenderCommand& cmd, const pm::Frame& frame) {
@@ -116,6 +116,28 @@ void print_comparison(const pm::cli::RenderCommand& cmd, const pm::Frame& frame)
         std::printf("  %-18s mean %.4f %.4f %.4f  ref %.4f %.4f %.4f  rmse %.4f\n", name.c_str(), a.x, a.y, a.z,
                     b.x, b.y, b.z, pm::rmse(img, ref, rect));
     }
+}
+
+// --quality converge: progressive passes after the first frame, a line each.
+pm::Frame render_converged(const pm::cli::RenderCommand& cmd, const pm::Scene& scene, const pm::PhotonMaps& maps,
+                           const pm::Camera& camera, const pm::RenderOptions& ro) {
+    pm::ProgressiveOptions po;
+    po.render = ro;
+    po.render.target_error = po.render.time_budget = 0.0;
+    po.max_passes = cmd.passes;
+    po.time_budget = cmd.time_budget;
+    po.target_error = cmd.target_error;
+    if (po.max_passes == 0 && po.time_budget == 0.0 && po.target_error == 0.0) {
+        po.time_budget = 120.0;
+        if (!cmd.quiet) std::fprintf(stderr, "converge: no --time-budget, --target-error or --passes: 120 s\n");
+    }
+    if (!cmd.quiet)
+        po.on_pass = [](const pm::Frame& f, const pm::PassReport& r) {
+            std::fprintf(stderr, "\rpass %d  %.1f s  estimated rmse %.5f (noise %.5f, photon maps %.5f)  radius x%.3f\n",
+                         f.passes, r.elapsed, r.error.rmse, r.error.noise, r.error.photon_map, r.plan.radius_scale);
+            return true;
+        };
+    return pm::render_progressive(scene, maps, camera, cmd.render, po);
 }
 
 int run_render(const pm::cli::RenderCommand& cmd) {
@@ -167,7 +189,8 @@ int run_render(const pm::cli::RenderCommand& cmd) {
                                     ": the scene does not call for this layer (photonmap info shows its effects)");
     }
 
-    const pm::Frame frame = pm::render(*scene, *maps, camera, cmd.render, ro);
+    const pm::Frame frame = cmd.progressive ? render_converged(cmd, *scene, *maps, camera, ro)
+                                            : pm::render(*scene, *maps, camera, cmd.render, ro);
     phases.insert(phases.end(), frame.timings.begin(), frame.timings.end());
 
     t0 = Clock::now();

@@ -13,6 +13,7 @@ add_executable(accuracy_tests
   test_media.cpp
   test_mixed_furnace.cpp
   test_normal_mapped_gather.cpp
+  test_progressive_consistency.cpp
   test_refraction.cpp
   test_two_sided_plane.cpp
   test_reference_scenes.cpp

@@ -49,28 +49,19 @@ TEST(Progressive, ScheduleShrinksTheDiscAsPassesAddUp) {
     const pm::PassPlan first = pm::plan_pass(1, ps, rs, alpha);
     EXPECT_EQ(first.photon_seed, ps.seed);
     EXPECT_EQ(first.sample_seed, rs.seed);
-    EXPECT_EQ(first.global_k, ps.global_k);
     EXPECT_DOUBLE_EQ(first.radius_scale, 1.0);
-    int last_k = first.global_k;
-    for (int i : {2, 8, 64, 400}) {
+    double last = 1.0;
+    for (int i : {2, 8, 64, 4096}) {
         const pm::PassPlan p = pm::plan_pass(i, ps, rs, alpha);
-        EXPECT_NEAR(p.radius_scale, std::pow(double(i), (alpha - 1.0) / 2.0), 1e-12) << i;
-        EXPECT_LE(p.global_k, last_k) << i;
-        EXPECT_GE(p.global_k, pm::kMinPassK) << i;
+        // The disc's area i^(alpha - 1): r_i^2 = r_1^2 i^(-1/3).
+        EXPECT_NEAR(p.radius_scale * p.radius_scale, std::pow(double(i), -1.0 / 3.0), 1e-12) << i;
+        EXPECT_LT(p.radius_scale, last) << i;
         EXPECT_NE(p.photon_seed, first.photon_seed) << i;
         EXPECT_NE(p.sample_seed, first.sample_seed) << i;
-        // Photons per disc at the pass's density: k / (density x area) stays
-        // the first pass's, so the k nearest cover the shrunken disc.
-        EXPECT_NEAR(double(p.global_k) / (p.photon_scale * p.radius_scale * p.radius_scale) / double(ps.global_k),
-                    1.0, 0.08)
-            << i;
-        last_k = p.global_k;
+        last = p.radius_scale;
     }
-    // Past 64 i^(-1/3) = 8 (i = 512) k stays at its floor and photons grow instead.
-    const pm::PassPlan late = pm::plan_pass(4096, ps, rs, alpha);
-    EXPECT_EQ(late.global_k, pm::kMinPassK);
-    EXPECT_NEAR(late.photon_scale, 2.0, 1e-9);
     EXPECT_NE(pm::plan_pass(2, ps, rs, alpha).photon_seed, pm::plan_pass(3, ps, rs, alpha).photon_seed);
+    EXPECT_NE(pm::plan_pass(2, ps, rs, alpha).sample_seed, pm::plan_pass(3, ps, rs, alpha).sample_seed);
 }
 
 TEST(Progressive, StopsWhereItsRulesSay) {

@@ -7,11 +7,13 @@
 // Pass 1 is render() with the given (cached) maps, settings and options, so
 // the first refinement costs what a frame costs. Every later pass builds maps
 // of its own from the first maps' settings with a seed of its own, and reads
-// them only with estimators whose bias shrinks with the radius: no record
-// caches, no irradiance precompute, no approximate glossy evaluation
-// (docs/progressive.md says why each would keep a floor). The frame is the
-// mean of its passes, so the same scene, settings, seed and pass count give
-// the same image whatever the thread count.
+// them only with estimators whose bias shrinks with the radius: fixed-radius
+// estimates at the first maps' k-NN radius times the pass's shrinkage (a
+// k-NN estimate at the few photons of a shrunken disc is biased), gather
+// records whose spacing shrinks alike, no irradiance precompute and no
+// approximate glossy evaluation (docs/progressive.md says why each would
+// keep a floor). The frame is the mean of its passes, so the same scene,
+// settings, seed and pass count give the same image whatever the thread count.
 #include <photonmap/frame.hpp>
 #include <photonmap/render.hpp>
 
@@ -28,16 +30,9 @@ struct PassPlan {
     int pass = 1;
     std::uint64_t photon_seed = 1;   // PhotonSettings::seed of the pass's maps
     std::uint64_t sample_seed = 1;   // RenderSettings::seed of its camera samples
-    int global_k = 0;
-    int caustic_k = 0;
-    double radius_scale = 1.0;       // r_i / r_1 of both estimates' radius caps
-    double photon_scale = 1.0;       // photons against the first maps', > 1 once k reaches its floor
+    double radius_scale = 1.0;       // r_i / r_1 of both estimates: i^((alpha - 1) / 2)
 };
 
-// The schedule: k_i = k_1 i^(alpha - 1) photons in a radius capped at
-// r_1 i^((alpha - 1) / 2). Below kMinPassK neighbours the pass takes
-// proportionally more photons instead, so the radius keeps shrinking.
-constexpr int kMinPassK = 8;
 PassPlan plan_pass(int pass, const PhotonSettings& first, const RenderSettings& settings, double alpha);
 
 struct PassReport {

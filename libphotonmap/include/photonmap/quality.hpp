@@ -8,8 +8,11 @@
 
 namespace pm {
 
-// "preview", "default" or "final"; throws SettingsError naming the choices.
+// "preview", "default", "final" or "converge"; throws SettingsError naming the choices.
 void apply_quality(const std::string& preset, PhotonSettings& photons, RenderSettings& render);
 std::vector<std::string> quality_names();
+// "converge": the preset's frame is the first pass of render_progressive
+// (progressive.hpp), whose passes go on until a time budget or target error.
+bool is_progressive_quality(const std::string& preset);
 
 } // namespace pm

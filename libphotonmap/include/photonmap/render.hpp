@@ -26,6 +26,16 @@ struct PixelRegion {
     int height() const { return y1 - y0; }
 };
 
+// Fixed-radius photon estimates: every photon within the radius that
+// another, independent set of maps gives at the point (its k-NN disc),
+// times `scale`. Linear in this frame's photons, so unbiased where their
+// density is smooth however few the disc holds (a k-NN estimate is not: at
+// k = 14 it read 1.2 % high). Progressive passes shrink `scale`.
+struct RadiusGuide {
+    const PhotonMaps* maps = nullptr;
+    double scale = 1.0;
+};
+
 struct RenderOptions {
     ProgressCallback progress;
     const CancelToken* cancel = nullptr;
@@ -54,6 +64,7 @@ struct RenderOptions {
     // stays zero: progressive passes past the second take theirs from the
     // passes' spread.
     bool error_estimate = true;
+    std::optional<RadiusGuide> radius_guide;
     // Compute the `photons` view layer (a lookup per sample that only that
     // view needs). Off: the frame has no photons layer.
     bool photons_view = true;

@@ -122,6 +122,7 @@ void add_metadata(Imf::Header& header, const Frame& frame, const ExrMetadata& me
     header.insert("photonmap.error.noise", Imf::DoubleAttribute(frame.error.noise));
     header.insert("photonmap.error.photon_map", Imf::DoubleAttribute(frame.error.photon_map));
     header.insert("photonmap.stopped_by", Imf::StringAttribute(to_string(frame.stopped_by)));
+    header.insert("photonmap.passes", Imf::IntAttribute(frame.passes));
     for (const PhaseTimings* timings : {&meta.timings, &frame.timings})
         for (const auto& [phase, seconds] : *timings)
             header.insert("photonmap.time." + phase, Imf::DoubleAttribute(seconds));

@@ -17,6 +17,7 @@ struct IrradiancePoint {
     glm::vec3 position;
     glm::vec3 normal;
     glm::vec3 irradiance; // W/m^2, from the global map
+    float radius = 0.0f;  // of the estimate's disc: where later passes of progressive rendering start
 };
 
 class IrradiancePoints {
@@ -29,6 +30,7 @@ public:
     const KdTree& tree() const { return m_tree; }
     glm::vec3 normal(std::uint32_t slot) const { return decode_octahedral(m_points[slot].normal); }
     glm::vec3 irradiance(std::uint32_t slot) const { return m_code.decode(m_points[slot].irradiance); }
+    float radius(std::uint32_t slot) const { return m_radius[slot]; }
     std::size_t bytes() const;
 
 private:
@@ -38,6 +40,7 @@ private:
     };
     KdTree m_tree;
     std::vector<Packed> m_points;
+    std::vector<float> m_radius; // in slot order
     RelativeRgb32 m_code; // relative to the largest irradiance
 };
 

@@ -83,7 +83,9 @@ IrradiancePoints precompute_irradiance(const PhotonMapsData& data, const std::ve
             EstimateQuery q{global.position(slot), global.normal(slot), std::size_t(data.settings.global_k),
                             data.global_radius};
             q.exclude = slot;
-            points[i] = {q.position, q.normal, estimate_irradiance(global, q)};
+            float r = 0.0f;
+            const glm::vec3 e = estimate_irradiance(global, q, &r);
+            points[i] = {q.position, q.normal, e, r};
         }
         reporter.advance(range.size());
     });
@@ -93,23 +95,40 @@ IrradiancePoints precompute_irradiance(const PhotonMapsData& data, const std::ve
 
 } // namespace
 
-glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const {
-    if (!has_global()) return glm::vec3(0.0f);
-    const EstimateQuery direct{p, normal, std::size_t(settings.global_k), global_radius};
-    if (irradiance.size() == 0) return estimate_irradiance(global, direct);
+std::optional<std::uint32_t> PhotonMapsData::nearest_point(const glm::vec3& p, const glm::vec3& normal) const {
+    if (irradiance.size() == 0) return std::nullopt;
     thread_local std::vector<Neighbor> found;
     const float r2 = global_radius * global_radius;
     // The nearest point nearly always lies on the same surface: try it alone first.
     irradiance.tree().knn(p, 1, r2, found);
-    if (!found.empty() && glm::dot(irradiance.normal(found[0].index), normal) >= 0.7f)
-        return irradiance.irradiance(found[0].index);
+    if (!found.empty() && glm::dot(irradiance.normal(found[0].index), normal) >= 0.7f) return found[0].index;
     irradiance.tree().knn(p, 8, r2, found);
     for (const Neighbor& nb : found)
-        if (glm::dot(irradiance.normal(nb.index), normal) >= 0.7f) return irradiance.irradiance(nb.index);
+        if (glm::dot(irradiance.normal(nb.index), normal) >= 0.7f) return nb.index;
+    return std::nullopt;
+}
+
+glm::vec3 PhotonMapsData::lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const {
+    if (!has_global()) return glm::vec3(0.0f);
+    if (const auto slot = nearest_point(p, normal)) return irradiance.irradiance(*slot);
     // No precomputed point on this surface within the radius (a small or thin
-    // object, a sparse corner): estimate from the photons directly. Nothing
-    // farther is used: beyond the radius lies another room as often as not.
-    return estimate_irradiance(global, direct);
+    // object, a sparse corner), or no precompute: estimate from the photons
+    // directly. Nothing farther is used: beyond the radius lies another room
+    // as often as not.
+    return estimate_irradiance(global, {p, normal, std::size_t(settings.global_k), global_radius});
+}
+
+float PhotonMapsData::global_disc_radius(const glm::vec3& p, const glm::vec3& normal) const {
+    if (const auto slot = nearest_point(p, normal)) return irradiance.radius(*slot);
+    float r = global_radius;
+    if (has_global()) estimate_irradiance(global, {p, normal, std::size_t(settings.global_k), global_radius}, &r);
+    return r;
+}
+
+float PhotonMapsData::caustic_disc_radius(const glm::vec3& p, const glm::vec3& normal, int k, float max_radius) const {
+    float r = max_radius;
+    if (has_caustic()) estimate_irradiance(caustic, {p, normal, std::size_t(k), max_radius}, &r);
+    return r;
 }
 
 } // namespace detail

@@ -39,6 +39,16 @@ struct PhotonMapsData {
     // `normal` within the global radius; where there is none, a direct k-NN
     // estimate from the global photons within that radius.
     glm::vec3 lookup_irradiance(const glm::vec3& p, const glm::vec3& normal) const;
+
+    // The radius of the global estimate's disc at p: the nearest precomputed
+    // point's, else a k-NN query's. With caustic_disc_radius, what a
+    // progressive pass's fixed-radius estimate starts from (these maps then
+    // being the first pass's, independent of the pass's photons).
+    float global_disc_radius(const glm::vec3& p, const glm::vec3& normal) const;
+    float caustic_disc_radius(const glm::vec3& p, const glm::vec3& normal, int k, float max_radius) const;
+
+private:
+    std::optional<std::uint32_t> nearest_point(const glm::vec3& p, const glm::vec3& normal) const;
 };
 
 } // namespace pm::detail

@@ -8,7 +8,8 @@
 
 namespace pm::detail {
 
-glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q) {
+glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q, float* disc_radius) {
+    if (disc_radius) *disc_radius = q.max_radius;
     if (q.k == 0) return glm::vec3(0.0f);
     thread_local std::vector<Neighbor> found;
     const float max_r2 = q.max_radius * q.max_radius;
@@ -56,6 +57,7 @@ glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q
     // k photons stacked on one point would give r = 0: keep the disc finite.
     r2 = std::max(r2, max_r2 * 1e-6f);
     const float r = std::sqrt(r2);
+    if (disc_radius) *disc_radius = r;
     glm::vec3 sum(0.0f);
     for (const Neighbor& nb : found) {
         float w = 1.0f;

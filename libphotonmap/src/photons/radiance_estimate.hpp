@@ -33,6 +33,7 @@ struct EstimateQuery {
 // exclude). No further (k-1)/k factor: stored photons are spread more evenly
 // than a Poisson process (stratified emission), and with it the diffuse
 // furnace read 12 % low at k = 8 (tests/accuracy/test_diffuse_furnace.cpp).
-glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q);
+// `disc_radius`, when given, receives the radius of the disc it divided by.
+glm::vec3 estimate_irradiance(const PhotonStore& photons, const EstimateQuery& q, float* disc_radius = nullptr);
 
 } // namespace pm::detail

@@ -172,11 +172,28 @@ Integrator::Direct Integrator::direct_light(const Surface& s, const GltfBsdf& bs
     return out;
 }
 
+// With a radius guide the disc's photons are all summed: asked for this many,
+// which a disc shrunk from the guide's k-NN one holds only where this map is
+// far denser than the guide's.
+constexpr std::size_t kFixedRadiusK = 256;
+
 glm::vec3 Integrator::caustic_irradiance(const Surface& s) const {
     if (!m_plan[Layer::caustic] || !m_maps.has_caustic()) return glm::vec3(0.0f);
-    const EstimateQuery q{s.p, s.ng_facing(), std::size_t(m_settings.caustic_k), m_caustic_radius,
-                          EstimateFilter::cone};
-    return estimate_irradiance(m_maps.caustic, q);
+    const glm::vec3 n = s.ng_facing();
+    if (const PhotonMapsData* guide = m_plan.radius_guide) {
+        const float r = guide->caustic_disc_radius(s.p, n, m_settings.caustic_k, m_caustic_radius) * m_plan.radius_scale;
+        return estimate_irradiance(m_maps.caustic, {s.p, n, kFixedRadiusK, r, EstimateFilter::cone});
+    }
+    return estimate_irradiance(m_maps.caustic,
+                               {s.p, n, std::size_t(m_settings.caustic_k), m_caustic_radius, EstimateFilter::cone});
+}
+
+glm::vec3 Integrator::global_irradiance(const glm::vec3& p, const glm::vec3& normal) const {
+    const PhotonMapsData* guide = m_plan.radius_guide;
+    if (!guide) return m_maps.lookup_irradiance(p, normal);
+    if (!m_maps.has_global()) return glm::vec3(0.0f);
+    const float r = guide->global_disc_radius(p, normal) * m_plan.radius_scale;
+    return estimate_irradiance(m_maps.global, {p, normal, kFixedRadiusK, r});
 }
 
 glm::vec3 Integrator::follow_gather(Ray ray, MediumStack medium, Rng& rng) const {
@@ -195,7 +212,7 @@ glm::vec3 Integrator::follow_gather(Ray ray, Hit hit, Surface s, MediumStack med
         if (ch.event == Event::absorb) return glm::vec3(0.0f);
         if (ch.event == Event::diffuse) {
             // Radiance leaving the gather point: its diffuse albedo / pi times the precomputed irradiance.
-            const glm::vec3 e = m_maps.lookup_irradiance(s.p, s.ng_facing());
+            const glm::vec3 e = global_irradiance(s.p, s.ng_facing());
             return beta * ch.weight * (1.0f / kPi) * e;
         }
         const BsdfSample smp = sample_event(bsdf, ch.event, {rng.uniform(), rng.uniform()}, rng.uniform());
@@ -322,7 +339,7 @@ glm::vec3 Integrator::radiance(const Ray& ray, int depth, const glm::vec3& beta_
         // shadow rays, two cache blends and a recursion (cornell-plastic, whose
         // walls all carry the default dielectric's roughness-0.5 layer).
         const LobeAlbedo& a = bsdf.albedo();
-        l += (a.d + a.s) * (1.0f / kPi) * m_maps.lookup_irradiance(s.p, s.ng_facing());
+        l += (a.d + a.s) * (1.0f / kPi) * global_irradiance(s.p, s.ng_facing());
         return tr * l / q;
     }
     if (m_plan.approximate_glossy && depth >= 1 && bsdf.glossy() && bsdf.has_diffuse() &&

@@ -55,6 +55,8 @@ struct RenderPlan {
     std::array<bool, kLayerCount> layers{};
     bool record_caches = false; // read/fill the maps' world-space caches (src/cache/)
     bool approximate_glossy = true; // RenderOptions::approximate_glossy
+    const PhotonMapsData* radius_guide = nullptr; // RenderOptions::radius_guide
+    float radius_scale = 1.0f;
     bool operator[](Layer l) const { return layers[std::size_t(l)]; }
     void plan(Layer l, bool on = true) { layers[std::size_t(l)] = on; }
 };
@@ -97,6 +99,9 @@ private:
     Direct direct_light(const Surface& s, const GltfBsdf& bsdf, int area_samples, int glossy_samples,
                         const MediumStack& medium, Rng& rng) const;
     glm::vec3 caustic_irradiance(const Surface& s) const;
+    // The global map's irradiance where a gather ray ends: the precomputed
+    // point's, or with a radius guide a fixed-radius estimate.
+    glm::vec3 global_irradiance(const glm::vec3& p, const glm::vec3& normal) const;
     // Indirect diffuse irradiance: cosine-distributed final-gather rays about
     // the shading normal. `direction`, when given, receives the direction of
     // the vector irradiance (unit; the normal when nothing arrives).

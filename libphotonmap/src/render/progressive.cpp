@@ -21,8 +21,6 @@ PassPlan plan_pass(int pass, const PhotonSettings& first, const RenderSettings& 
     if (p.pass == 1) {
         p.photon_seed = first.seed;
         p.sample_seed = settings.seed;
-        p.global_k = first.global_k;
-        p.caustic_k = settings.caustic_k;
         return p;
     }
     // Seeds of their own per pass, apart from the first's (which keeps the
@@ -30,21 +28,8 @@ PassPlan plan_pass(int pass, const PhotonSettings& first, const RenderSettings& 
     const std::uint64_t pass_key = std::uint64_t(p.pass) * 0x9E3779B97F4A7C15ull;
     p.photon_seed = detail::mix64(first.seed ^ pass_key);
     p.sample_seed = detail::mix64(settings.seed ^ pass_key ^ 0xD1B54A32D192ED03ull);
-    // Area of the disc against the first pass's: i^(alpha - 1).
-    const double shrink = std::pow(double(p.pass), alpha - 1.0);
-    p.radius_scale = std::sqrt(shrink);
-    // The k nearest at the same photon density cover the same shrunken disc;
-    // below the floor, more photons keep the disc shrinking at k = kMinPassK.
-    auto scheduled_k = [&](int k1, double& photon_scale) {
-        const double k = double(k1) * shrink;
-        if (k >= double(kMinPassK) || k1 <= kMinPassK) return std::max(1, int(std::lround(std::min(k, double(k1)))));
-        photon_scale = std::max(photon_scale, double(kMinPassK) / k);
-        return kMinPassK;
-    };
-    double global_scale = 1.0, caustic_scale = 1.0;
-    p.global_k = scheduled_k(first.global_k, global_scale);
-    p.caustic_k = scheduled_k(settings.caustic_k, caustic_scale);
-    p.photon_scale = std::max(global_scale, caustic_scale);
+    // The disc's area against the first pass's: i^(alpha - 1).
+    p.radius_scale = std::pow(double(p.pass), 0.5 * (alpha - 1.0));
     return p;
 }
 
@@ -163,8 +148,9 @@ std::shared_ptr<const std::vector<std::uint8_t>> refine_mask(const Frame& first,
     return mask;
 }
 
-// What a later pass renders with: its plan's seeds, k and radii, the first
-// pass's adaptive choice, and only estimators whose bias shrinks with the radius.
+// What a later pass renders with: its plan's seeds, the first maps' radii
+// shrunk, the first pass's adaptive choice, and only estimators whose bias
+// shrinks with the radius.
 struct PassInputs {
     PhotonSettings photons;
     RenderSettings render;
@@ -172,21 +158,18 @@ struct PassInputs {
     BuildOptions build;
 };
 
-PassInputs pass_inputs(const PassPlan& plan, const PhotonSettings& first, const RenderSettings& settings,
+PassInputs pass_inputs(const PassPlan& plan, const PhotonMaps& first_maps, const RenderSettings& settings,
                        const ProgressiveOptions& o, std::shared_ptr<const std::vector<std::uint8_t>> mask) {
+    const PhotonSettings& first = first_maps.settings();
     PassInputs in;
     in.photons = first;
     in.photons.seed = plan.photon_seed;
-    in.photons.global_k = plan.global_k;
-    in.photons.global_radius = first.global_radius * plan.radius_scale;
+    in.photons.global_radius = first.global_radius * plan.radius_scale; // the records' blend
     in.photons.irradiance_stride = 0;
-    in.photons.global_photons = std::uint64_t(std::llround(double(first.global_photons) * plan.photon_scale));
-    in.photons.caustic_photons = std::uint64_t(std::llround(double(first.caustic_photons) * plan.photon_scale));
     in.render = settings;
     in.render.seed = plan.sample_seed;
-    in.render.caustic_k = plan.caustic_k;
-    in.render.caustic_radius = settings.caustic_radius * plan.radius_scale;
     in.options = o.render;
+    in.options.radius_guide = RadiusGuide{&first_maps, plan.radius_scale};
     in.options.progress = nullptr;
     // Gather records, with their spacing shrunk as the disc is (records per
     // disc kept), so that their blend's blur goes as the radius does; they
@@ -209,7 +192,7 @@ PassInputs pass_inputs(const PassPlan& plan, const PhotonSettings& first, const 
     in.build.caustic_records = false;
     in.build.gather_record_rays = std::max(1, detail::kGatherRecordRays / 4);
     const double records_per_disc = double(detail::kGatherRecordStride) * plan.radius_scale * plan.radius_scale;
-    in.build.gather_record_stride = std::size_t(std::max(1.0, std::round(records_per_disc * plan.photon_scale)));
+    in.build.gather_record_stride = std::size_t(std::max(1.0, std::round(records_per_disc)));
     return in;
 }
 
@@ -274,7 +257,7 @@ Frame render_progressive(const Scene& scene, const PhotonMaps& first, const Came
         }
         const auto tp = Clock::now();
         const PassPlan plan = plan_pass(mean.count() + 1, first.settings(), settings, options.alpha);
-        const PassInputs in = pass_inputs(plan, first.settings(), settings, options, mask);
+        const PassInputs in = pass_inputs(plan, first, settings, options, mask);
         const auto maps = PhotonMaps::build(scene, in.photons, in.build);
         const Frame f = render(scene, *maps, camera, in.render, in.options);
         if (later_bias < 0.0) later_bias = f.error.photon_map / (plan.radius_scale * plan.radius_scale);

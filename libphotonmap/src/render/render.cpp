@@ -46,6 +46,10 @@ detail::RenderPlan make_plan(const Scene& scene, const PhotonMaps& maps, const R
     for (const LayerInfo& l : kLayers) p.plan(l.id, has(l.source) && (!l.on_request || options.photons_view));
     p.record_caches = options.record_caches;
     p.approximate_glossy = options.approximate_glossy;
+    if (options.radius_guide && options.radius_guide->maps) {
+        p.radius_guide = &options.radius_guide->maps->data();
+        p.radius_scale = float(options.radius_guide->scale);
+    }
     return p;
 }
 

@@ -13,6 +13,7 @@ struct Preset {
     int max_spp;          // adaptive: flagged pixels (edges, noisy) go up to this many
     double adaptive_error;
     int gather_rays;
+    bool progressive; // render_progressive's passes after the first frame
 };
 
 // Tuned for the world-space caches and adaptive sampling
@@ -21,9 +22,12 @@ struct Preset {
 // which the second pass refines with up to max_spp samples. What each preset
 // costs and how close it gets: docs/accuracy.md (bench/results/pareto.md).
 constexpr Preset kPresets[] = {
-    {"preview", 50'000, 500'000, 1, 5, 0.04, 2},
-    {"default", 200'000, 2'000'000, 1, 17, 0.02, 4},
-    {"final", 500'000, 5'000'000, 4, 40, 0.01, 8},
+    {"preview", 50'000, 500'000, 1, 5, 0.04, 2, false},
+    {"default", 200'000, 2'000'000, 1, 17, 0.02, 4, false},
+    {"final", 500'000, 5'000'000, 4, 40, 0.01, 8, false},
+    // The default frame first, then progressive passes: the cheapest passes
+    // that still refine the light's outline (docs/progressive.md).
+    {"converge", 200'000, 2'000'000, 1, 17, 0.02, 4, true},
 };
 
 } // namespace
@@ -39,7 +43,13 @@ void apply_quality(const std::string& name, PhotonSettings& photons, RenderSetti
         render.gather_rays = p.gather_rays;
         return;
     }
-    throw SettingsError("quality", "quality: '" + name + "' is not one of preview, default, final");
+    throw SettingsError("quality", "quality: '" + name + "' is not one of preview, default, final, converge");
+}
+
+bool is_progressive_quality(const std::string& name) {
+    for (const Preset& p : kPresets)
+        if (name == p.name) return p.progressive;
+    return false;
 }
 
 std::vector<std::string> quality_names() {
