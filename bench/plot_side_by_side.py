@@ -51,6 +51,11 @@ def held_rmse(scene, row):
     return math.sqrt(se / n)
 
 
+def net(rmse, residual):
+    """RMSE net of the reference's own noise (scenes/reference-noise.json), in quadrature."""
+    return math.sqrt(max(0.0, rmse * rmse - residual * residual))
+
+
 def at_time(points, t):
     """Log-log interpolation (or extrapolation with slope -1/2) of (time, rmse) at time t."""
     pts = sorted(points)
@@ -67,7 +72,9 @@ def at_time(points, t):
 
 def main(out_dir):
     out = Path(out_dir)
-    lines = ["| scene | preset | photonmap s (CPU/2) | wall s | load | photonmap RMSE | Mitsuba 3 RMSE at that time | ratio |",
+    noise = json.loads((ROOT / "scenes/reference-noise.json").read_text())
+    lines = ["| scene | preset | photonmap s (CPU/2) | wall s | load | photonmap RMSE raw / net | "
+             "Mitsuba 3 RMSE at that time raw / net | ratio raw / net |",
              "|---|---|---|---|---|---|---|---|"]
     held_lines = []
     for path in sorted((out / "side-by-side").glob("*.csv")):
@@ -113,13 +120,18 @@ def main(out_dir):
                 continue
             t = r["cpu_s"] / THREADS
             e_mi = at_time(mi_pts, t)
+            res = noise.get(scene, {}).get("residual_rmse", 0.0)
+            n_pm, n_mi = net(r["rmse"], res), net(e_mi, res)
             lines.append(f"| {scene} | {PRESETS[r['config']]} | {t:.1f} | {r['wall_s']:.1f} | {r['load1']:.1f} | "
-                         f"{r['rmse']:.4f} | {e_mi:.4f} | {e_mi / r['rmse']:.2f}× |")
+                         f"{r['rmse']:.4f} / {n_pm:.4f} | {e_mi:.4f} / {n_mi:.4f} | "
+                         f"{e_mi / r['rmse']:.2f}× / {n_mi / n_pm:.2f}× |")
             if scene in HELD:
                 h_mi = at_time([(m["cpu_s"] / THREADS, held_rmse(scene, m)) for m in mi], t)
                 h_pm = held_rmse(scene, r)
+                hn_pm, hn_mi = net(h_pm, res), net(h_mi, res)
                 held_lines.append(f"| {scene} (held regions) | {PRESETS[r['config']]} | {t:.1f} | {r['wall_s']:.1f} | "
-                                  f"{r['load1']:.1f} | {h_pm:.4f} | {h_mi:.4f} | {h_mi / h_pm:.2f}× |")
+                                  f"{r['load1']:.1f} | {h_pm:.4f} / {hn_pm:.4f} | {h_mi:.4f} / {hn_mi:.4f} | "
+                                  f"{h_mi / h_pm:.2f}× / {hn_mi / hn_pm:.2f}× |")
     text = "\n".join(lines + held_lines) + "\n"
     (out / "side_by_side.md").write_text(text)
     print(text)

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,6 +52,23 @@ Options parse(int argc, char** argv) {
     if (o.scene.empty() || o.reference.empty()) throw pm::SettingsError("--scene and --reference are required");
     if (o.time_budget <= 0.0 && o.max_passes <= 0) o.max_passes = 16;
     return o;
+}
+
+// CPU seconds of this process: with its wall time, what the machine's other
+// work took from it.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double load1() {
+    double l = 0.0;
+    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+        if (std::fscanf(f, "%lf", &l) != 1) l = 0.0;
+        std::fclose(f);
+    }
+    return l;
 }
 
 double net_of(double rmse, double residual) { return std::sqrt(std::max(0.0, rmse * rmse - residual * residual)); }
@@ -110,6 +129,8 @@ int main(int argc, char** argv) try {
         passes.push_back({{"pass", f.passes},
                           {"elapsed_s", r.elapsed + build_seconds},
                           {"pass_s", r.pass_seconds},
+                          {"cpu_s", cpu_seconds()},
+                          {"load1", load1()},
                           {"radius_scale", r.plan.radius_scale},
                           {"rmse", e},
                           {"rmse_net", net_of(e, residual)},
