@@ -71,6 +71,7 @@ def main():
              "first refinement | Mitsuba 3 net at that time | Mitsuba 3 to 0.006 (extrapolated) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     regions_md = []
+    held_note = []
     for ax, (scene, (path, d)) in zip(axes[0], runs.items()):
         residual = noise[scene]["residual_rmse"]
         curve = [(c["cpu_s"] / THREADS, c["rmse"]) for c in d["curve"]]
@@ -82,6 +83,9 @@ def main():
         if ms:
             ax.loglog(*zip(*ms), "o-", color="tab:red", alpha=0.35, ms=3, label="Mitsuba 3 (raw)")
             ax.loglog(*zip(*ms_net), "o-", color="tab:red", ms=3, label="Mitsuba 3 (net)")
+        held = [(c["cpu_s"] / THREADS, net(c["held_rmse"], residual)) for c in d["curve"] if c.get("held_rmse", -1) > 0]
+        if held:
+            ax.loglog(*zip(*held), "--", color="tab:green", label="photonmap, held regions (net)")
         ax.axhline(TARGET, color="grey", lw=0.8, ls="--")
         ax.set_title(scene)
         ax.set_xlabel("CPU seconds / 2")
@@ -101,6 +105,10 @@ def main():
             ms_to = f"{t_m * (e_m / TARGET) ** 2:.0f} s"
         loads = [c["load1"] for c in d["curve"] if "load1" in c]
         load = f"{min(loads):.1f}–{max(loads):.1f}" if loads else "?"
+        if held:
+            held_note.append(f"{scene}, held regions only: net RMSE {held[0][1]:.4f} after the first pass, "
+                             f"{held[-1][1]:.4f} at {held[-1][0]:.0f} s, slope past 10 s "
+                             f"{slope([p for p in held if p[0] >= 10.0]):.2f}.")
         lines.append(f"| {scene} | {d['passes']} | {t_end:.0f} | {load} | {d['rmse']:.4f} | {e_end:.4f} | "
                      f"{'%.0f s' % reached if reached else 'not reached'} | {s:.2f} | "
                      f"{d['curve'][0]['pass_s']:.1f} s wall | {ms_at} | {ms_to} |")
@@ -112,7 +120,7 @@ def main():
             regions_md.append(f"| {r['region']} | {r['ratio']:.4f} | {se:.4f} | {'yes' if ok else 'no'} |")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
-    Path(args.md).write_text("\n".join(lines) + "\n" + "\n".join(regions_md) + "\n")
+    Path(args.md).write_text("\n".join(lines) + "\n\n" + "\n".join(held_note) + "\n" + "\n".join(regions_md) + "\n")
     print("\n".join(lines))
     print("\n".join(regions_md))
 

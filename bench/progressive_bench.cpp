@@ -6,6 +6,8 @@
 //   progressive_bench --scene S.gltf --reference R.exr --residual 0.009
 //                     [--regions regions.json] [--quality default] [--width 512]
 //                     [--time-budget 300] [--max-passes N] [--threads N] [--json out.json]
+//                     [--held a,b,c]  (also the RMSE over these regions only: the ones a
+//                                      reference vouches for, e.g. cornell-plastic's)
 #include <photonmap/photonmap.hpp>
 
 #include <nlohmann/json.hpp>
@@ -24,7 +26,7 @@
 namespace {
 
 struct Options {
-    std::string scene, reference, regions, json, quality = "default";
+    std::string scene, reference, regions, json, quality = "default", held;
     double residual = 0.0, time_budget = 0.0;
     int width = 512, max_passes = 0, threads = 0;
 };
@@ -42,6 +44,7 @@ Options parse(int argc, char** argv) {
         else if (a == "--regions") o.regions = next();
         else if (a == "--json") o.json = next();
         else if (a == "--quality") o.quality = next();
+        else if (a == "--held") o.held = "," + next() + ",";
         else if (a == "--residual") o.residual = std::stod(next());
         else if (a == "--time-budget") o.time_budget = std::stod(next());
         else if (a == "--max-passes") o.max_passes = std::stoi(next());
@@ -77,6 +80,7 @@ double net_of(double rmse, double residual) { return std::sqrt(std::max(0.0, rms
 // mean's standard error over the passes after the first.
 struct RegionTrack {
     std::string name;
+    bool held = false;
     pm::PixelRect rect;
     glm::dvec3 reference{0.0};
     glm::dvec3 last_running{0.0};
@@ -87,6 +91,8 @@ struct RegionTrack {
 
 int main(int argc, char** argv) try {
     const Options o = parse(argc, argv);
+    if (!o.json.empty() && !std::ofstream(o.json, std::ios::app))
+        throw pm::Error("--json " + o.json + ": cannot write (does its folder exist?)");
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     const auto scene = pm::Scene::load(o.scene);
@@ -109,7 +115,20 @@ int main(int argc, char** argv) try {
     std::vector<RegionTrack> regions;
     if (!o.regions.empty())
         for (const auto& [name, rect] : pm::read_regions(o.regions, std::filesystem::path(o.scene).stem().string(), rs.width, rs.height))
-            regions.push_back({name, rect, pm::mean_rgb(reference, rect), glm::dvec3(0.0), {}});
+            regions.push_back({name, o.held.find("," + name + ",") != std::string::npos, rect,
+                               pm::mean_rgb(reference, rect), glm::dvec3(0.0), {}});
+    // RMSE over the held regions' pixels (they do not overlap).
+    auto held_rmse = [&](const pm::Image& img) {
+        double se = 0.0, px = 0.0;
+        for (const RegionTrack& t : regions) {
+            if (!t.held) continue;
+            const double e = pm::rmse(img, reference, t.rect);
+            const double n = double(t.rect.x1 - t.rect.x0) * double(t.rect.y1 - t.rect.y0);
+            se += e * e * n;
+            px += n;
+        }
+        return px > 0.0 ? std::sqrt(se / px) : -1.0;
+    };
 
     pm::ProgressiveOptions po;
     po.render.threads.threads = o.threads;
@@ -134,6 +153,7 @@ int main(int argc, char** argv) try {
                           {"radius_scale", r.plan.radius_scale},
                           {"rmse", e},
                           {"rmse_net", net_of(e, residual)},
+                          {"held_rmse", held_rmse(img)},
                           {"estimated_rmse", r.error.rmse},
                           {"estimated_noise", r.error.noise},
                           {"estimated_photon_map", r.error.photon_map}});
@@ -158,6 +178,7 @@ int main(int argc, char** argv) try {
             se = std::sqrt(m2 / double(n - 2) / double(n));
         }
         table.push_back({{"region", t.name},
+                         {"held", t.held},
                          {"mean", mean},
                          {"reference", ref},
                          {"ratio", ref > 0.0 ? mean / ref : 0.0},
@@ -174,9 +195,15 @@ int main(int argc, char** argv) try {
                                 {"stopped_by", pm::to_string(f.stopped_by)},
                                 {"rmse", e},
                                 {"rmse_net", net_of(e, residual)},
+                                {"held_rmse", held_rmse(img)},
+                                {"held_rmse_net", net_of(held_rmse(img), residual)},
                                 {"curve", passes},
                                 {"regions", table}};
-    if (!o.json.empty()) std::ofstream(o.json) << out.dump(1) << "\n";
+    if (!o.json.empty()) {
+        std::ofstream file(o.json);
+        file << out.dump(1) << "\n";
+        if (!file) throw pm::Error("--json " + o.json + ": cannot write");
+    }
     std::cout << out["regions"].dump(1) << "\n";
     return 0;
 } catch (const std::exception& e) {
