@@ -14,7 +14,7 @@
 //   memory    bytes per stored photon, kd-trees and caches included
 // Wall times depend on the machine's load: the report prints `uptime` and
 // CPU seconds beside every wall figure.
-#include "../libphotonmap/src/cache/map_caches.hpp"
+#include "../libphotonmap/src/photons/map_caches.hpp"
 #include "../libphotonmap/src/geometry/embree_scene.hpp"
 #include "../libphotonmap/src/geometry/ray_offset.hpp"
 #include "../libphotonmap/src/photons/photon_maps_data.hpp"

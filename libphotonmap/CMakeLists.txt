@@ -15,8 +15,6 @@ add_library(pm_flann INTERFACE)
 target_link_libraries(pm_flann INTERFACE PkgConfig::LZ4 OpenMP::OpenMP_CXX)
 
 add_library(photonmap SHARED
-  src/cache/map_caches.cpp
-  src/cache/record_cache.cpp
   src/camera/camera_path.cpp
   src/core/json_scan.cpp
   src/cost/cost_model.cpp
@@ -53,10 +51,12 @@ add_library(photonmap SHARED
   src/image/regions.cpp
   src/photons/irradiance_points.cpp
   src/photons/kd_tree.cpp
+  src/photons/map_caches.cpp
   src/photons/photon_maps.cpp
   src/photons/photon_store.cpp
   src/photons/photon_tracer.cpp
   src/photons/radiance_estimate.cpp
+  src/photons/record_cache.cpp
   src/render/aux_layers.cpp
   src/render/environment_direct.cpp
   src/render/integrator.cpp

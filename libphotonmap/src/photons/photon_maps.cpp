@@ -3,7 +3,7 @@
 #include "photon_tracer.hpp"
 #include "kd_tree_leaf_sizes.hpp"
 #include "radiance_estimate.hpp"
-#include "../cache/map_caches.hpp"
+#include "map_caches.hpp"
 #include "../core/progress_reporter.hpp"
 #include "../core/thread_arena.hpp"
 #include "../scene/scene_data.hpp"

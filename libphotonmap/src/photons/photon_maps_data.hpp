@@ -4,7 +4,7 @@
 // ray costs one nearest-neighbour lookup.
 #include "irradiance_points.hpp"
 #include "photon_store.hpp"
-#include "../cache/record_cache.hpp"
+#include "record_cache.hpp"
 #include <photonmap/photon_maps.hpp>
 
 #include <memory>

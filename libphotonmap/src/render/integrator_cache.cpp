@@ -5,7 +5,7 @@
 #include "integrator.hpp"
 
 #include "lookup_memo.hpp"
-#include "../cache/map_caches.hpp"
+#include "../photons/map_caches.hpp"
 #include "../geometry/ray_offset.hpp"
 #include "../scene/medium_probe.hpp"
 

@@ -17,9 +17,9 @@
 // 8 bytes a record (the value rounded to nearest in 62 bits, 2^-17 of its
 // largest channel at worst, and a ready bit in one atomic word), plus a
 // kd-tree, a packed normal, the record's id and, with area weights, its area.
-#include "../photons/kd_tree.hpp"
-#include "../photons/octahedral.hpp"
-#include "../photons/shared_exponent.hpp"
+#include "kd_tree.hpp"
+#include "octahedral.hpp"
+#include "shared_exponent.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>

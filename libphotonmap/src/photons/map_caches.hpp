@@ -3,7 +3,7 @@
 // fixed here, not in the render settings, because a record's value must not
 // depend on which request filled it.
 #include "record_cache.hpp"
-#include "../photons/photon_maps_data.hpp"
+#include "photon_maps_data.hpp"
 
 namespace pm::detail {
 

@@ -1,6 +1,6 @@
 #include "map_caches.hpp"
 
-#include "../photons/kd_tree_leaf_sizes.hpp"
+#include "kd_tree_leaf_sizes.hpp"
 
 #include <photonmap/settings.hpp>
 
