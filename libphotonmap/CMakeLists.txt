@@ -44,6 +44,7 @@ add_library(photonmap SHARED
   src/gltf/gltf_validation.cpp
   src/gltf/gltf_validation_context.cpp
   src/gltf/material_mapping.cpp
+  src/gltf/scene_load.cpp
   src/image/exr.cpp
   src/image/hdr_image.cpp
   src/image/image_metrics.cpp
@@ -65,6 +66,7 @@ add_library(photonmap SHARED
   src/render/photon_map_error.cpp
   src/render/render.cpp
   src/scene/effects_analysis.cpp
+  src/scene/finalize_scene.cpp
   src/scene/medium_probe.cpp
   src/scene/environment_light.cpp
   src/scene/environment_map.cpp
