@@ -22,7 +22,7 @@
 #include "../libphotonmap/src/render/camera_rays.hpp"
 #include "../libphotonmap/src/scene/light_sampling.hpp"
 #include "../libphotonmap/src/scene/scene_data.hpp"
-#include "../libphotonmap/src/shading/surface.hpp"
+#include "../libphotonmap/src/scene/make_surface.hpp"
 #include "../libphotonmap/src/sampling/rng.hpp"
 
 #include <photonmap/photonmap.hpp>

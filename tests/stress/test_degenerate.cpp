@@ -4,7 +4,7 @@
 #include "stress_support.hpp"
 
 #include "geometry/embree_scene.hpp"
-#include "shading/surface.hpp"
+#include "scene/make_surface.hpp"
 
 #include <gtest/gtest.h>
 

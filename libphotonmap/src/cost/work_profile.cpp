@@ -8,7 +8,7 @@
 #include "../photons/photon_tracer.hpp"
 #include "../render/camera_rays.hpp"
 #include "../scene/scene_data.hpp"
-#include "../shading/surface.hpp"
+#include "../scene/make_surface.hpp"
 #include <photonmap/scene.hpp>
 
 #include <chrono>

@@ -1,8 +1,8 @@
 #include "embree_scene.hpp"
 
 #include "../scene/scene_data.hpp"
-#include "../shading/back_face_culling.hpp"
-#include "../shading/surface_attributes.hpp"
+#include "../scene/back_face_culling.hpp"
+#include "../scene/surface_attributes.hpp"
 #include <photonmap/error.hpp>
 
 #include <embree3/rtcore.h>

@@ -3,6 +3,7 @@
 #include "../core/progress_reporter.hpp"
 #include "../geometry/ray_offset.hpp"
 #include "../scene/light_sampling.hpp"
+#include "../scene/make_surface.hpp"
 #include "../scene/medium_probe.hpp"
 #include "../shading/scatter.hpp"
 

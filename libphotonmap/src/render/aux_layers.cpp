@@ -3,7 +3,7 @@
 #include "camera_rays.hpp"
 #include "../core/thread_arena.hpp"
 #include "../geometry/embree_scene.hpp"
-#include "../shading/surface.hpp"
+#include "../scene/make_surface.hpp"
 #include <photonmap/error.hpp>
 
 #include <oneapi/tbb/parallel_for.h>

@@ -10,7 +10,7 @@
 #include "../scene/scene_data.hpp"
 #include "../shading/gltf_bsdf.hpp"
 #include "../shading/medium_stack.hpp"
-#include "../shading/surface.hpp"
+#include "../scene/make_surface.hpp"
 #include <photonmap/layers.hpp>
 #include <photonmap/settings.hpp>
 

@@ -7,7 +7,7 @@
 #include "environment_light.hpp"
 #include "light_sampling.hpp"
 #include "../sampling/warps.hpp"
-#include "../shading/surface_attributes.hpp"
+#include "surface_attributes.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/mat2x2.hpp>

@@ -2,7 +2,7 @@
 
 #include "../geometry/ray_offset.hpp"
 #include "../sampling/warps.hpp"
-#include "../shading/surface_attributes.hpp"
+#include "surface_attributes.hpp"
 
 #include <glm/geometric.hpp>
 #include <cmath>

@@ -3,7 +3,7 @@
 // there. Used by make_surface for shading and by the BVH's hit filter for
 // alpha MASK cut-outs and BLEND stochastic transparency, so every kind of ray
 // (camera, shadow, gather, photon) sees the same holes.
-#include "../scene/scene_data.hpp"
+#include "scene_data.hpp"
 
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>

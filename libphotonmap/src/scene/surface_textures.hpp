@@ -3,7 +3,7 @@
 // ShadingParams (glTF: factors multiply textures), and the normal map applied
 // to the shading normal. Called by make_surface, so the camera passes and the
 // photon tracer see the same textured albedo at every hit.
-#include "shading_params.hpp"
+#include "../shading/shading_params.hpp"
 #include "surface_attributes.hpp"
 #include "../geometry/ray.hpp"
 

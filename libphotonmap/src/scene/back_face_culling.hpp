@@ -15,7 +15,7 @@
 // Exception: transmissive materials are not culled. Their back faces are where
 // light leaves a solid (KHR_materials_volume) or a single-sided pane, and the
 // camera looking into glass sees those from inside.
-#include "../scene/scene_data.hpp"
+#include "scene_data.hpp"
 
 #include <glm/geometric.hpp>
 
