@@ -74,6 +74,7 @@ add_library(photonmap SHARED
   src/shading/gltf_bsdf.cpp
   src/scene/light_sampling.cpp
   src/scene/material.cpp
+  src/scene/material_hit_filter.cpp
   src/scene/scene.cpp
   src/settings/quality.cpp
   src/settings/settings_json.cpp

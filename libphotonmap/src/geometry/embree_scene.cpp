@@ -1,8 +1,5 @@
 #include "embree_scene.hpp"
 
-#include "../scene/scene_data.hpp"
-#include "../scene/back_face_culling.hpp"
-#include "../scene/surface_attributes.hpp"
 #include <photonmap/error.hpp>
 
 #include <embree3/rtcore.h>
@@ -39,7 +36,7 @@ bool on_memory(void* user, ssize_t bytes, bool /*post*/) {
 }
 
 struct FilterData {
-    const SceneData* scene = nullptr;
+    const HitFilter* filter = nullptr;
     std::uint32_t mesh = 0;
 };
 
@@ -70,26 +67,25 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
         const float u = ray_hash(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i),
                                  RTCRayN_org_z(args->ray, args->N, i), RTCRayN_dir_x(args->ray, args->N, i),
                                  RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i), prim);
-        if (passes_through(*data->scene, data->mesh, prim, bary, u)) args->valid[i] = 0;
+        if (data->filter->is_hole(data->mesh, prim, bary, u)) args->valid[i] = 0;
     }
 }
 
-// Camera rays carry the scene in their context: the second filter stage
-// (after alpha) culls back faces of single-sided materials for them only.
+// Camera rays carry the filter in their context: the second filter stage
+// (after alpha) passes what the filter hides from the camera, for them only.
 struct CameraContext {
     RTCIntersectContext base; // first: Embree hands the filter a pointer to it
-    const SceneData* scene = nullptr;
+    const HitFilter* filter = nullptr;
 };
 
 void camera_filter(const RTCFilterFunctionNArguments* args) {
-    const SceneData& scene = *reinterpret_cast<const CameraContext*>(args->context)->scene;
+    const HitFilter& filter = *reinterpret_cast<const CameraContext*>(args->context)->filter;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
-        const TriangleMesh& mesh = scene.meshes[RTCHitN_geomID(args->hit, args->N, i)];
-        if (!culls_back_faces(scene.materials[mesh.material])) continue;
         const glm::vec3 dir(RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i),
                             RTCRayN_dir_z(args->ray, args->N, i));
-        if (arrives_at_back(mesh, RTCHitN_primID(args->hit, args->N, i), dir)) args->valid[i] = 0;
+        if (filter.hidden_from_camera(RTCHitN_geomID(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i), dir))
+            args->valid[i] = 0;
     }
 }
 
@@ -128,8 +124,8 @@ struct EmbreeScene::Impl {
     DeviceState state;
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    std::unique_ptr<const HitFilter> filter;
     std::vector<FilterData> filters; // one per mesh, referenced by Embree as user data
-    const SceneData* scene_data = nullptr;
 };
 
 void enable_flush_to_zero() {
@@ -137,12 +133,10 @@ void enable_flush_to_zero() {
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
-EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes) : EmbreeScene(meshes, nullptr) {}
-
-EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes, const SceneData* scene)
+EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes, std::unique_ptr<const HitFilter> filter)
     : m_impl(std::make_unique<Impl>()) {
     m_impl->filters.resize(meshes.size());
-    m_impl->scene_data = scene;
+    m_impl->filter = std::move(filter);
     m_impl->device = rtcNewDevice("verbose=0");
     if (!m_impl->device) throw Error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(m_impl->device, on_error, &m_impl->state);
@@ -160,9 +154,8 @@ EmbreeScene::EmbreeScene(const std::vector<TriangleMesh>& meshes, const SceneDat
         rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                    mesh.indices.data(), 0, 3 * sizeof(std::uint32_t),
                                    mesh.triangle_count());
-        if (scene && mesh.material < scene->material_textures.size() &&
-            scene->material_textures[mesh.material].alpha_mode != AlphaMode::opaque) {
-            m_impl->filters[i] = {scene, std::uint32_t(i)};
+        if (m_impl->filter && m_impl->filter->has_holes(std::uint32_t(i))) {
+            m_impl->filters[i] = {m_impl->filter.get(), std::uint32_t(i)};
             rtcSetGeometryUserData(geom, &m_impl->filters[i]);
             rtcSetGeometryIntersectFilterFunction(geom, alpha_filter);
             rtcSetGeometryOccludedFilterFunction(geom, alpha_filter);
@@ -195,11 +188,11 @@ Hit EmbreeScene::intersect(const Ray& ray) const {
 }
 
 Hit EmbreeScene::intersect_camera(const Ray& ray) const {
-    if (!m_impl->scene_data) return intersect(ray);
+    if (!m_impl->filter) return intersect(ray);
     CameraContext context;
     rtcInitIntersectContext(&context.base);
     context.base.filter = camera_filter;
-    context.scene = m_impl->scene_data;
+    context.filter = m_impl->filter.get();
     RTCRayHit rh = ray_hit(ray);
     rtcIntersect1(m_impl->scene, &context.base, &rh);
     return to_hit(rh);

@@ -1,7 +1,9 @@
 #pragma once
 // The one file that knows Embree: a static BVH over triangle meshes with
 // closest-hit and occlusion queries. Thread-safe for queries after build.
+#include "hit_filter.hpp"
 #include "ray.hpp"
+#include "triangle_mesh.hpp"
 
 #include <glm/vec3.hpp>
 #include <cstddef>
@@ -11,23 +13,19 @@
 
 namespace pm::detail {
 
-struct TriangleMesh;
-struct SceneData;
-
 class EmbreeScene {
 public:
-    // The meshes must outlive this object: Embree shares their buffers.
-    explicit EmbreeScene(const std::vector<TriangleMesh>& meshes);
-    // With `scene` (which must outlive this object), meshes whose material is
-    // alpha MASK or BLEND get a hit filter: holes let every query through.
-    EmbreeScene(const std::vector<TriangleMesh>& meshes, const SceneData* scene);
+    // The meshes must outlive this object: Embree shares their buffers. With
+    // a `filter`, meshes it says have holes let every query through those,
+    // and camera rays pass what it hides from the camera.
+    explicit EmbreeScene(const std::vector<TriangleMesh>& meshes, std::unique_ptr<const HitFilter> filter = nullptr);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
     Hit intersect(const Ray& ray) const;
-    // A ray from the camera: as intersect, and back faces of single-sided
-    // materials are culled (shading/back_face_culling.hpp). Needs `scene`.
+    // A ray from the camera: as intersect, and candidates the filter hides
+    // from the camera are passed (back-face culling, scene/back_face_culling.hpp).
     Hit intersect_camera(const Ray& ray) const;
     // True when anything blocks the segment origin + t dir, t in (0, tmax).
     bool occluded(const glm::vec3& origin, const glm::vec3& dir, float tmax) const;

@@ -22,7 +22,7 @@ inline constexpr std::uint32_t kNoHit = 0xffffffffu;
 
 struct Hit {
     float t = 0.0f;
-    std::uint32_t mesh = kNoHit;   // index into SceneData::meshes
+    std::uint32_t mesh = kNoHit;   // index into the meshes the BVH was built over
     std::uint32_t triangle = 0;
     glm::vec2 uv{0.0f};            // barycentrics of vertices 1 and 2
     bool valid() const { return mesh != kNoHit; }

@@ -6,6 +6,7 @@
 #include "effects_analysis.hpp"
 #include "environment_light.hpp"
 #include "light_sampling.hpp"
+#include "material_hit_filter.hpp"
 #include "../sampling/warps.hpp"
 #include "surface_attributes.hpp"
 
@@ -155,7 +156,7 @@ void finalize_scene(SceneData& d) {
     if (d.cameras.empty()) d.cameras.push_back(default_camera(d.bounds));
 
     d.material_textures.resize(d.materials.size()); // scenes built in code have no texture bindings
-    d.bvh = std::make_unique<EmbreeScene>(d.meshes, &d);
+    d.bvh = std::make_unique<EmbreeScene>(d.meshes, std::make_unique<MaterialHitFilter>(d));
     d.bytes = d.bvh->bytes();
     for (const TriangleMesh& m : d.meshes)
         d.bytes += m.positions.size() * sizeof(glm::vec3) + m.normals.size() * sizeof(glm::vec3) +
