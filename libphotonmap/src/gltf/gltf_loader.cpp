@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 namespace pm::detail {
@@ -276,116 +277,174 @@ private:
         on_path[std::size_t(index)] = false;
     }
 
+    // Where a node puts a mesh: its world transform (normals take the inverse
+    // transpose; a mirroring one swaps the winding) and the node's names.
+    struct Placement {
+        glm::mat4 world;
+        glm::mat3 normal_matrix;
+        bool flip_winding;
+        const std::string& node_where;
+        const std::string& node_path;
+    };
+
+    // Every triangle primitive of mesh `mesh_index` becomes a TriangleMesh of its own.
     void add_mesh(int mesh_index, const glm::mat4& world, const std::string& node_where, const std::string& node_path) {
         if (std::size_t(mesh_index) >= m_model.meshes.size())
             fail(node_path + ".mesh", node_where + ": mesh " + std::to_string(mesh_index) + " out of range (" +
                              std::to_string(m_model.meshes.size()) + " meshes)");
         const tinygltf::Mesh& mesh = m_model.meshes[std::size_t(mesh_index)];
-        const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
-        const bool flip_winding = glm::determinant(glm::mat3(world)) < 0.0f;
+        const Placement place{world, glm::transpose(glm::inverse(glm::mat3(world))),
+                              glm::determinant(glm::mat3(world)) < 0.0f, node_where, node_path};
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-            const tinygltf::Primitive& prim = mesh.primitives[p];
             const std::string where = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(p);
             const std::string path = index_path("meshes", std::size_t(mesh_index)) + ".primitives[" + std::to_string(p) + "]";
-            const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-                if (mode < 0 || mode > 6) fail(path + ".mode", where + ": invalid mode " + std::to_string(mode));
-                m_out.warnings.push_back(where + ": points and lines are not rendered");
-                continue;
-            }
-            const auto pos_it = prim.attributes.find("POSITION");
-            if (pos_it == prim.attributes.end()) {
-                m_out.warnings.push_back(where + ": no POSITION attribute; skipped");
-                continue;
-            }
-            const std::string position_ref = accessor_ref(path + ".attributes.POSITION", pos_it->second);
-            std::vector<glm::vec3> positions =
-                at_element(position_ref, [&] { return read_vec3_accessor(m_model, pos_it->second, where); });
-            std::vector<glm::vec3> normals;
-            if (const auto n_it = prim.attributes.find("NORMAL"); n_it != prim.attributes.end()) {
-                const std::string normal_ref = accessor_ref(path + ".attributes.NORMAL", n_it->second);
-                normals = at_element(normal_ref, [&] { return read_vec3_accessor(m_model, n_it->second, where); });
-                if (normals.size() != positions.size())
-                    fail(normal_ref, where + ": NORMAL accessor " + std::to_string(n_it->second) + " has " +
-                                     std::to_string(normals.size()) + " elements, POSITION has " +
-                                     std::to_string(positions.size()));
-            }
-            std::vector<std::uint32_t> raw;
-            const std::string indices_ref = accessor_ref(path + ".indices", prim.indices);
-            if (prim.indices >= 0)
-                raw = at_element(indices_ref, [&] { return read_index_accessor(m_model, prim.indices, where); });
-            else {
-                raw.resize(positions.size());
-                for (std::size_t i = 0; i < raw.size(); ++i) raw[i] = std::uint32_t(i);
-            }
-            for (std::size_t i = 0; i < raw.size(); ++i)
-                if (raw[i] >= positions.size())
-                    fail(indices_ref, where + ": accessor " + std::to_string(prim.indices) + " index " +
-                                     std::to_string(i) + " = " + std::to_string(raw[i]) + " out of range (" +
-                                     std::to_string(positions.size()) + " vertices)");
-            std::vector<std::uint32_t> tris = triangulate(raw, mode);
-            if (prim.material >= int(m_out.materials.size()) - 1 || prim.material < -1)
-                fail(path + ".material", where + ": material " + std::to_string(prim.material) + " out of range");
-
-            TriangleMesh out;
-            out.name = where + " (" + node_where + ")";
-            out.material = prim.material >= 0 ? std::uint32_t(prim.material) : m_default_material;
-            out.positions.reserve(positions.size() + 1);
-            for (const glm::vec3& v : positions) {
-                const glm::vec3 w = glm::vec3(world * glm::vec4(v, 1.0f));
-                if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z) ||
-                    std::abs(w.x) > 1e18f || std::abs(w.y) > 1e18f || std::abs(w.z) > 1e18f)
-                    fail(node_path + " → " + position_ref, where + ": a transformed position is not finite or too large");
-                out.positions.push_back(w);
-            }
-            if (!normals.empty()) {
-                out.normals.reserve(normals.size());
-                for (const glm::vec3& n : normals) {
-                    glm::vec3 w = normal_matrix * n;
-                    const float len = glm::length(w);
-                    out.normals.push_back(len > 1e-20f && std::isfinite(len) ? w / len : glm::vec3(0.0f));
-                }
-            }
-            // Drop degenerate triangles: they have no normal and would only add NaNs.
-            std::size_t dropped = 0, turned = 0;
-            for (std::size_t t = 0; t + 2 < tris.size(); t += 3) {
-                std::uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
-                if (flip_winding) std::swap(b, c);
-                const glm::vec3 ng = glm::cross(out.positions[b] - out.positions[a], out.positions[c] - out.positions[a]);
-                // The passes normalise ng with denormals flushed to zero: a squared length
-                // below FLT_MIN (a sliver ~1e-19 m wide) would give them a NaN normal.
-                const float len2 = glm::dot(ng, ng);
-                if (!(len2 >= std::numeric_limits<float>::min()) || !std::isfinite(len2)) {
-                    ++dropped;
-                    continue;
-                }
-                // A triangle wound against all its NORMALs (an inside-out sphere from a
-                // generator) is turned to face the way they do: otherwise make_surface
-                // finds every shading normal on the far side, shades it flat (faceted
-                // highlights) and takes its outside for the back. The normals are the
-                // explicit statement of which side is out; pbrt and Mitsuba orient by them too.
-                // Slivers (a pole's zero-width triangles) are left: their ng is rounding noise.
-                const float e2 = std::max({glm::dot(out.positions[b] - out.positions[a], out.positions[b] - out.positions[a]),
-                                           glm::dot(out.positions[c] - out.positions[a], out.positions[c] - out.positions[a]),
-                                           glm::dot(out.positions[c] - out.positions[b], out.positions[c] - out.positions[b])});
-                if (!out.normals.empty() && len2 > 1e-8f * e2 * e2 &&
-                    glm::dot(ng, out.normals[a] + out.normals[b] + out.normals[c]) < 0.0f) {
-                    std::swap(b, c);
-                    ++turned;
-                }
-                out.indices.insert(out.indices.end(), {a, b, c});
-            }
-            m_degenerate.add(where, dropped);
-            m_turned.add(where, turned);
-            if (out.indices.empty()) {
-                if (dropped > 0) fail(path, where + ": every triangle is degenerate (zero area)");
-                continue;
-            }
-            read_surface_attributes(prim, world, flip_winding, positions.size(), where, path, out);
-            out.positions.push_back(glm::vec3(0.0f)); // padding Embree may read
-            m_out.meshes.push_back(std::move(out));
+            add_primitive(mesh.primitives[p], where, path, place);
         }
+    }
+
+    // One primitive as one TriangleMesh: vertices placed in world space,
+    // triangles wound and checked, then the surface attributes. Points,
+    // lines and primitives without positions are skipped with a warning.
+    void add_primitive(const tinygltf::Primitive& prim, const std::string& where, const std::string& path,
+                       const Placement& place) {
+        const std::optional<int> mode = triangle_mode(prim, where, path);
+        if (!mode) return;
+        const auto pos_it = prim.attributes.find("POSITION");
+        if (pos_it == prim.attributes.end()) {
+            m_out.warnings.push_back(where + ": no POSITION attribute; skipped");
+            return;
+        }
+        const std::string position_ref = accessor_ref(path + ".attributes.POSITION", pos_it->second);
+        const std::vector<glm::vec3> positions =
+            at_element(position_ref, [&] { return read_vec3_accessor(m_model, pos_it->second, where); });
+        const std::vector<glm::vec3> normals = read_normals(prim, positions.size(), where, path);
+        const std::vector<std::uint32_t> tris = read_triangles(prim, *mode, positions.size(), where, path);
+        if (prim.material >= int(m_out.materials.size()) - 1 || prim.material < -1)
+            fail(path + ".material", where + ": material " + std::to_string(prim.material) + " out of range");
+
+        TriangleMesh out;
+        out.name = where + " (" + place.node_where + ")";
+        out.material = prim.material >= 0 ? std::uint32_t(prim.material) : m_default_material;
+        place_vertices(positions, normals, place, where, position_ref, out);
+        const TriangleFixups fixups = add_triangles(tris, place.flip_winding, out);
+        m_degenerate.add(where, fixups.dropped);
+        m_turned.add(where, fixups.turned);
+        if (out.indices.empty()) {
+            if (fixups.dropped > 0) fail(path, where + ": every triangle is degenerate (zero area)");
+            return;
+        }
+        read_surface_attributes(prim, place.world, place.flip_winding, positions.size(), where, path, out);
+        out.positions.push_back(glm::vec3(0.0f)); // padding Embree may read
+        m_out.meshes.push_back(std::move(out));
+    }
+
+    // The primitive's mode when it draws triangles; points and lines are
+    // skipped with a warning, and an unknown mode fails.
+    std::optional<int> triangle_mode(const tinygltf::Primitive& prim, const std::string& where, const std::string& path) {
+        const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode == TINYGLTF_MODE_TRIANGLES || mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN)
+            return mode;
+        if (mode < 0 || mode > 6) fail(path + ".mode", where + ": invalid mode " + std::to_string(mode));
+        m_out.warnings.push_back(where + ": points and lines are not rendered");
+        return std::nullopt;
+    }
+
+    // NORMAL, one per vertex, or none.
+    std::vector<glm::vec3> read_normals(const tinygltf::Primitive& prim, std::size_t vertices, const std::string& where,
+                                        const std::string& path) const {
+        const auto n_it = prim.attributes.find("NORMAL");
+        if (n_it == prim.attributes.end()) return {};
+        const std::string normal_ref = accessor_ref(path + ".attributes.NORMAL", n_it->second);
+        std::vector<glm::vec3> normals =
+            at_element(normal_ref, [&] { return read_vec3_accessor(m_model, n_it->second, where); });
+        if (normals.size() != vertices)
+            fail(normal_ref, where + ": NORMAL accessor " + std::to_string(n_it->second) + " has " +
+                             std::to_string(normals.size()) + " elements, POSITION has " + std::to_string(vertices));
+        return normals;
+    }
+
+    // The indices (or 0 .. vertices - 1 without an accessor), each checked
+    // against the vertex count, as a triangle list.
+    std::vector<std::uint32_t> read_triangles(const tinygltf::Primitive& prim, int mode, std::size_t vertices,
+                                              const std::string& where, const std::string& path) const {
+        std::vector<std::uint32_t> raw;
+        const std::string indices_ref = accessor_ref(path + ".indices", prim.indices);
+        if (prim.indices >= 0)
+            raw = at_element(indices_ref, [&] { return read_index_accessor(m_model, prim.indices, where); });
+        else {
+            raw.resize(vertices);
+            for (std::size_t i = 0; i < raw.size(); ++i) raw[i] = std::uint32_t(i);
+        }
+        for (std::size_t i = 0; i < raw.size(); ++i)
+            if (raw[i] >= vertices)
+                fail(indices_ref, where + ": accessor " + std::to_string(prim.indices) + " index " +
+                                 std::to_string(i) + " = " + std::to_string(raw[i]) + " out of range (" +
+                                 std::to_string(vertices) + " vertices)");
+        return triangulate(raw, mode);
+    }
+
+    // Positions and normals to world space; a position the transform makes
+    // non-finite or too large fails.
+    static void place_vertices(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
+                               const Placement& place, const std::string& where, const std::string& position_ref,
+                               TriangleMesh& out) {
+        out.positions.reserve(positions.size() + 1);
+        for (const glm::vec3& v : positions) {
+            const glm::vec3 w = glm::vec3(place.world * glm::vec4(v, 1.0f));
+            if (!std::isfinite(w.x) || !std::isfinite(w.y) || !std::isfinite(w.z) ||
+                std::abs(w.x) > 1e18f || std::abs(w.y) > 1e18f || std::abs(w.z) > 1e18f)
+                fail(place.node_path + " → " + position_ref, where + ": a transformed position is not finite or too large");
+            out.positions.push_back(w);
+        }
+        if (!normals.empty()) {
+            out.normals.reserve(normals.size());
+            for (const glm::vec3& n : normals) {
+                glm::vec3 w = place.normal_matrix * n;
+                const float len = glm::length(w);
+                out.normals.push_back(len > 1e-20f && std::isfinite(len) ? w / len : glm::vec3(0.0f));
+            }
+        }
+    }
+
+    struct TriangleFixups {
+        std::size_t dropped = 0; // degenerate
+        std::size_t turned = 0;  // wound against their normals
+    };
+
+    // The triangles of `tris` into out.indices, over out's world-space
+    // vertices: wound counter-clockwise in world space, facing their normals,
+    // degenerate ones dropped.
+    static TriangleFixups add_triangles(const std::vector<std::uint32_t>& tris, bool flip_winding, TriangleMesh& out) {
+        TriangleFixups fixups;
+        for (std::size_t t = 0; t + 2 < tris.size(); t += 3) {
+            std::uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
+            if (flip_winding) std::swap(b, c);
+            const glm::vec3 ng = glm::cross(out.positions[b] - out.positions[a], out.positions[c] - out.positions[a]);
+            // Drop degenerate triangles: they have no normal and would only add NaNs.
+            // The passes normalise ng with denormals flushed to zero: a squared length
+            // below FLT_MIN (a sliver ~1e-19 m wide) would give them a NaN normal.
+            const float len2 = glm::dot(ng, ng);
+            if (!(len2 >= std::numeric_limits<float>::min()) || !std::isfinite(len2)) {
+                ++fixups.dropped;
+                continue;
+            }
+            // A triangle wound against all its NORMALs (an inside-out sphere from a
+            // generator) is turned to face the way they do: otherwise make_surface
+            // finds every shading normal on the far side, shades it flat (faceted
+            // highlights) and takes its outside for the back. The normals are the
+            // explicit statement of which side is out; pbrt and Mitsuba orient by them too.
+            // Slivers (a pole's zero-width triangles) are left: their ng is rounding noise.
+            const float e2 = std::max({glm::dot(out.positions[b] - out.positions[a], out.positions[b] - out.positions[a]),
+                                       glm::dot(out.positions[c] - out.positions[a], out.positions[c] - out.positions[a]),
+                                       glm::dot(out.positions[c] - out.positions[b], out.positions[c] - out.positions[b])});
+            if (!out.normals.empty() && len2 > 1e-8f * e2 * e2 &&
+                glm::dot(ng, out.normals[a] + out.normals[b] + out.normals[c]) < 0.0f) {
+                std::swap(b, c);
+                ++fixups.turned;
+            }
+            out.indices.insert(out.indices.end(), {a, b, c});
+        }
+        return fixups;
     }
 
     // TEXCOORD_0/1, COLOR_0 and TANGENT (or generated tangents when a normal
