@@ -24,6 +24,7 @@ function(pm_find_python out modules)
 endfunction()
 
 add_subdirectory(library)
+add_subdirectory(layers)
 add_subdirectory(cli)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/clients/CMakeLists.txt)

@@ -20,7 +20,7 @@ struct PhotonMapsData {
     PhotonStore global;  // empty when not built
     PhotonStore caustic;
     IrradiancePoints irradiance; // at every irradiance_stride-th global photon (slot order)
-    // World-space caches shared by every frame of these maps (src/cache/),
+    // World-space caches shared by every frame of these maps (map_caches.hpp),
     // filled lazily by the renderer; values depend on record index and maps only.
     //   gather_cache: final-gathered irradiance at every kGatherRecordStride-th global photon (slot order).
     //   caustic_cache: caustic irradiance at the photons of a caustic trace of its own

@@ -1,0 +1,2 @@
+#pragma once
+// Fixture: a scene header the shading fixture wrongly includes.
