@@ -1,4 +1,4 @@
-// The world-space record cache (src/cache/): blended lookups are continuous
+// The world-space record cache (src/photons/record_cache.hpp): blended lookups are continuous
 // (no seams), exact on constant fields, ignore records facing away, fill each
 // record once from its index, never grow; and frames rendered through the
 // maps' caches do not depend on which frames came before.

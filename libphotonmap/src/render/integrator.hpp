@@ -53,7 +53,7 @@ struct LayerSample {
 // What the render plan runs; a layer not planned costs nothing.
 struct RenderPlan {
     std::array<bool, kLayerCount> layers{};
-    bool record_caches = false; // read/fill the maps' world-space caches (src/cache/)
+    bool record_caches = false; // read/fill the maps' world-space caches (photons/map_caches.hpp)
     bool operator[](Layer l) const { return layers[std::size_t(l)]; }
     void plan(Layer l, bool on = true) { layers[std::size_t(l)] = on; }
 };

@@ -1,5 +1,5 @@
 // The integrator's side of the world-space record caches
-// (src/cache/). A camera sample blends cached records instead of estimating
+// (photons/record_cache.hpp). A camera sample blends cached records instead of estimating
 // I3 and gathering I4 itself; a missing record is filled here from its index
 // and the maps alone, so frames never depend on which frames came before.
 #include "integrator.hpp"

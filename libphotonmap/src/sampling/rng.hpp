@@ -23,7 +23,7 @@ enum class RngDomain : std::uint64_t {
     // Samples a frame's error estimate takes at probe pixels, and the extra
     // rounds a stopping rule adds: streams apart from the image's first passes.
     error_probes = 10, sample_rounds = 11,
-    // Photons traced only for where the caustic records sit (cache/map_caches.hpp).
+    // Photons traced only for where the caustic records sit (photons/map_caches.hpp).
     caustic_record_sites = 12
 };
 
