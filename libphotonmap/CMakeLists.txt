@@ -15,8 +15,6 @@ add_library(pm_flann INTERFACE)
 target_link_libraries(pm_flann INTERFACE PkgConfig::LZ4 OpenMP::OpenMP_CXX)
 
 add_library(photonmap SHARED
-  src/cache/map_caches.cpp
-  src/cache/record_cache.cpp
   src/camera/camera_path.cpp
   src/core/json_scan.cpp
   src/cost/cost_model.cpp
@@ -46,6 +44,7 @@ add_library(photonmap SHARED
   src/gltf/gltf_validation.cpp
   src/gltf/gltf_validation_context.cpp
   src/gltf/material_mapping.cpp
+  src/gltf/scene_load.cpp
   src/image/exr.cpp
   src/image/hdr_image.cpp
   src/image/image_metrics.cpp
@@ -53,10 +52,12 @@ add_library(photonmap SHARED
   src/image/regions.cpp
   src/photons/irradiance_points.cpp
   src/photons/kd_tree.cpp
+  src/photons/map_caches.cpp
   src/photons/photon_maps.cpp
   src/photons/photon_store.cpp
   src/photons/photon_tracer.cpp
   src/photons/radiance_estimate.cpp
+  src/photons/record_cache.cpp
   src/render/aux_layers.cpp
   src/render/environment_direct.cpp
   src/render/integrator.cpp
@@ -66,6 +67,7 @@ add_library(photonmap SHARED
   src/render/render.cpp
   src/render/progressive.cpp
   src/scene/effects_analysis.cpp
+  src/scene/finalize_scene.cpp
   src/scene/medium_probe.cpp
   src/scene/environment_light.cpp
   src/scene/environment_map.cpp
@@ -73,6 +75,7 @@ add_library(photonmap SHARED
   src/shading/gltf_bsdf.cpp
   src/scene/light_sampling.cpp
   src/scene/material.cpp
+  src/scene/material_hit_filter.cpp
   src/scene/scene.cpp
   src/settings/quality.cpp
   src/settings/settings_json.cpp

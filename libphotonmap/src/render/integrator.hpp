@@ -10,7 +10,7 @@
 #include "../scene/scene_data.hpp"
 #include "../shading/gltf_bsdf.hpp"
 #include "../shading/medium_stack.hpp"
-#include "../shading/surface.hpp"
+#include "../scene/make_surface.hpp"
 #include <photonmap/layers.hpp>
 #include <photonmap/settings.hpp>
 
@@ -53,7 +53,7 @@ struct LayerSample {
 // What the render plan runs; a layer not planned costs nothing.
 struct RenderPlan {
     std::array<bool, kLayerCount> layers{};
-    bool record_caches = false; // read/fill the maps' world-space caches (src/cache/)
+    bool record_caches = false; // read/fill the maps' world-space caches (photons/map_caches.hpp)
     bool approximate_glossy = true; // RenderOptions::approximate_glossy
     const PhotonMapsData* radius_guide = nullptr; // RenderOptions::radius_guide
     float radius_scale = 1.0f;

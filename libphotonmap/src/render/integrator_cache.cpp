@@ -1,11 +1,11 @@
 // The integrator's side of the world-space record caches
-// (src/cache/). A camera sample blends cached records instead of estimating
+// (photons/record_cache.hpp). A camera sample blends cached records instead of estimating
 // I3 and gathering I4 itself; a missing record is filled here from its index
 // and the maps alone, so frames never depend on which frames came before.
 #include "integrator.hpp"
 
 #include "lookup_memo.hpp"
-#include "../cache/map_caches.hpp"
+#include "../photons/map_caches.hpp"
 #include "../geometry/ray_offset.hpp"
 #include "../scene/medium_probe.hpp"
 

@@ -3,7 +3,7 @@
 #include <photonmap/progressive.hpp>
 #include <photonmap/scene.hpp>
 
-#include "../cache/map_caches.hpp"
+#include "../photons/map_caches.hpp"
 #include "../sampling/rng.hpp"
 
 #include <algorithm>
