@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # photonmap vs Mitsuba 3, side by side on this machine, on every scene with an
-# independent reference (cornell-glass, cornell-glossy, cornell-plastic), and
-# spot-glossy's self-convergence curve; CSVs and plots in bench/results/.
-# About 25 CPU-minutes (~13 min on a quiet 2-core machine). Needs
+# independent reference (cornell-glass, cornell-glossy, cornell-plastic,
+# cornell-submerged), and spot-glossy's self-convergence curve; CSVs and plots
+# in bench/results/.
+# About 33 CPU-minutes (~17 min on a quiet 2-core machine). Needs
 # `pip install mitsuba==3.9.1` for python3 and matplotlib for /usr/bin/python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."

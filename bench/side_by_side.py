@@ -27,7 +27,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 
-SCENES = ["cornell-glass", "cornell-glossy", "cornell-plastic"]
+SCENES = ["cornell-glass", "cornell-glossy", "cornell-plastic", "cornell-submerged"]
 PRESETS = ["preview", "default", "final"]
 
 
