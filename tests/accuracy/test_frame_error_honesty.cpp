@@ -1,9 +1,10 @@
 // A frame's estimate of its own error (Frame::error) against the truth:
-// on the three scenes with independent references, at the three presets
+// on the four scenes with independent references, at the three presets
 // and their 512^2 size, the estimate is within +-25 % of the RMSE measured
 // against the reference net of the reference's own noise,
-// sqrt(measured^2 - residual^2), the residual as scenes/README.md and
-// scenes/cornell-plastic/reference.json state it.
+// sqrt(measured^2 - residual^2), the residual as scenes/README.md,
+// scenes/cornell-plastic/reference.json and scenes/cornell-submerged/README.md
+// state it.
 #include <photonmap/photonmap.hpp>
 
 #include <gtest/gtest.h>
@@ -54,7 +55,7 @@ TEST_P(FrameErrorHonesty, EstimateIsWithinAQuarterOfTheNoiseCorrectedRmse) {
 
 INSTANTIATE_TEST_SUITE_P(ReferencedScenes, FrameErrorHonesty,
                          ::testing::Values(Case{"cornell-glass", 0.009}, Case{"cornell-glossy", 0.007},
-                                           Case{"cornell-plastic", 0.0113}),
+                                           Case{"cornell-plastic", 0.0113}, Case{"cornell-submerged", 0.0129}),
                          [](const auto& info) {
                              std::string n = info.param.scene;
                              for (char& ch : n)
