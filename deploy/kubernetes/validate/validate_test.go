@@ -55,52 +55,73 @@ func newObject(apiVersion, kind string) (interface{}, error) {
 	return nil, fmt.Errorf("unexpected apiVersion/kind %s %s", apiVersion, kind)
 }
 
-func loadAll(t *testing.T) []doc {
+// The manifests: every deploy/kubernetes/*.yaml but kustomization.yaml (the
+// kustomize base that lists them; kustomize_test.go checks it).
+func manifestFiles(t *testing.T) []string {
 	t.Helper()
-	files, err := filepath.Glob("../*.yaml")
-	if err != nil || len(files) == 0 {
+	all, err := filepath.Glob("../*.yaml")
+	if err != nil || len(all) == 0 {
 		t.Fatalf("no manifests found: %v", err)
 	}
+	var files []string
+	for _, f := range all {
+		if filepath.Base(f) != "kustomization.yaml" {
+			files = append(files, f)
+		}
+	}
+	return files
+}
+
+func loadAll(t *testing.T) []doc {
+	t.Helper()
 	var docs []doc
-	for _, f := range files {
+	for _, f := range manifestFiles(t) {
 		raw, err := os.ReadFile(f)
 		if err != nil {
 			t.Fatal(err)
 		}
-		reader := utilyaml.NewYAMLReader(bufioReader(raw))
-		for i := 0; ; i++ {
-			chunk, err := reader.Read()
-			if err != nil {
-				break // io.EOF
-			}
-			if len(bytes.TrimSpace(stripComments(chunk))) == 0 {
-				continue
-			}
-			// Strict YAML -> JSON (duplicate keys fail), then strict JSON decoding
-			// into the typed object (unknown fields fail).
-			js, err := yaml.YAMLToJSONStrict(chunk)
-			if err != nil {
-				t.Errorf("%s document %d: %v", f, i, err)
-				continue
-			}
-			var tm metav1.TypeMeta
-			if err := json.Unmarshal(js, &tm); err != nil {
-				t.Errorf("%s document %d: %v", f, i, err)
-				continue
-			}
-			obj, err := newObject(tm.APIVersion, tm.Kind)
-			if err != nil {
-				t.Errorf("%s document %d: %v", f, i, err)
-				continue
-			}
-			dec := json.NewDecoder(bytes.NewReader(js))
-			dec.DisallowUnknownFields()
-			if err := dec.Decode(obj); err != nil {
-				t.Errorf("%s document %d (%s): %v", f, i, tm.Kind, err)
-				continue
-			}
-			docs = append(docs, doc{f, tm.Kind, obj})
+		docs = append(docs, decodeDocs(t, f, raw)...)
+	}
+	return docs
+}
+
+// Every document of one multi-document YAML stream, decoded strictly.
+func decodeDocs(t *testing.T, f string, raw []byte) []doc {
+	t.Helper()
+	var docs []doc
+	reader := utilyaml.NewYAMLReader(bufioReader(raw))
+	for i := 0; ; i++ {
+		chunk, err := reader.Read()
+		if err != nil {
+			break // io.EOF
 		}
+		if len(bytes.TrimSpace(stripComments(chunk))) == 0 {
+			continue
+		}
+		// Strict YAML -> JSON (duplicate keys fail), then strict JSON decoding
+		// into the typed object (unknown fields fail).
+		js, err := yaml.YAMLToJSONStrict(chunk)
+		if err != nil {
+			t.Errorf("%s document %d: %v", f, i, err)
+			continue
+		}
+		var tm metav1.TypeMeta
+		if err := json.Unmarshal(js, &tm); err != nil {
+			t.Errorf("%s document %d: %v", f, i, err)
+			continue
+		}
+		obj, err := newObject(tm.APIVersion, tm.Kind)
+		if err != nil {
+			t.Errorf("%s document %d: %v", f, i, err)
+			continue
+		}
+		dec := json.NewDecoder(bytes.NewReader(js))
+		dec.DisallowUnknownFields()
+		if err := dec.Decode(obj); err != nil {
+			t.Errorf("%s document %d (%s): %v", f, i, tm.Kind, err)
+			continue
+		}
+		docs = append(docs, doc{f, tm.Kind, obj})
 	}
 	return docs
 }
