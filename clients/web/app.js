@@ -1,7 +1,7 @@
 // photonmap viewer: upload a scene to photonmapd, follow the photon-map build,
 // orbit the camera and switch layers. Talks only to the v1 API of docs/api.md
 // (api.js). The entry module: wires the page's inputs to the other modules.
-//   api.js      fetch wrapper and API errors
+//   api.js      fetch wrapper (with the bearer token) and API errors
 //   vec.js      3-vector helpers
 //   camera.js   initial pose of a scene, orbit camera
 //   state.js    shared state, poses remembered per scene
@@ -9,11 +9,11 @@
 //   frames.js   frame requests (one in flight), display, downloads
 //   scenes.js   upload, list, select, poll the build
 //   controls.js pointer, wheel and keyboard orbit
-import { api } from "./api.js";
+import { api, getToken, setToken } from "./api.js";
 import { Orbit, initialView } from "./camera.js";
 import { state, $, recallView } from "./state.js";
-import { LAYERS, availableLayers, selectLayer, setLayers, showCamera } from "./ui.js";
-import { formatServerTiming, requestFrame } from "./frames.js";
+import { LAYERS, availableLayers, selectLayer, setLayers, showCamera, showError } from "./ui.js";
+import { downloadBlob, formatServerTiming, installDownloads, requestFrame } from "./frames.js";
 import { openScene, parseRadiance, refreshScenes, showQuality, upload, uploadParams } from "./scenes.js";
 import { installViewportControls } from "./controls.js";
 
@@ -29,7 +29,27 @@ async function checkHealth() {
   }
 }
 
+// A new token applies at once: the list and the open scene are asked for again with it.
+function installToken() {
+  const input = $("token");
+  input.value = getToken();
+  input.addEventListener("change", () => {
+    try {
+      input.value = setToken(input.value);
+    } catch (err) {
+      input.setAttribute("aria-invalid", "true");
+      showError(err);
+      return;
+    }
+    input.removeAttribute("aria-invalid");
+    showError(null);
+    refreshScenes();
+    if (state.sceneId) openScene(state.sceneId);
+  });
+}
+
 function init() {
+  installToken();
   $("scene-file").addEventListener("change", () => { $("upload").disabled = !$("scene-file").files.length; });
   $("upload").addEventListener("click", upload);
   $("refresh-scenes").addEventListener("click", () => refreshScenes());
@@ -50,6 +70,7 @@ function init() {
     requestFrame();
   });
   installViewportControls();
+  installDownloads();
   setLayers(null);
   showCamera();
   checkHealth();
@@ -62,6 +83,6 @@ document.addEventListener("DOMContentLoaded", init);
 // For tests and the console. LAYERS is a getter: ui.js replaces the table when
 // the server sends it.
 window.photonmapViewer = {
-  state, Orbit, initialView, availableLayers, formatServerTiming, parseRadiance, uploadParams,
+  state, Orbit, initialView, availableLayers, formatServerTiming, parseRadiance, uploadParams, downloadBlob,
   get LAYERS() { return LAYERS; },
 };

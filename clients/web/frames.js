@@ -2,7 +2,7 @@
 // never queues a backlog of stale frames on the server.
 // stage "preview": half size, 1 spp (while dragging); "quick": full size, 1 spp
 // (progressive refinement shows it first); "full": what the inputs ask for.
-import { ApiError, api, sceneUrl } from "./api.js";
+import { ApiError, api, getToken, sceneUrl } from "./api.js";
 import { WORLD_UP } from "./camera.js";
 import { state, $ } from "./state.js";
 import { fmt } from "./vec.js";
@@ -133,6 +133,35 @@ function setDownloads() {
     a.href = frameUrl("full", format);
     a.download = `${name}.${format}`;
     a.classList.remove("disabled");
+  }
+}
+
+// A download link's file, fetched through api() so it carries the token.
+export async function downloadBlob(link) {
+  return (await api(link.getAttribute("href"))).blob();
+}
+
+// With a token a plain link would be refused (it sends no header): fetch the
+// file and save it from a blob URL instead.
+export function installDownloads() {
+  for (const id of ["download-png", "download-exr"]) {
+    $(id).addEventListener("click", async (e) => {
+      const link = e.currentTarget;
+      if (!getToken() || !link.getAttribute("href")) return;
+      e.preventDefault();
+      try {
+        const url = URL.createObjectURL(await downloadBlob(link));
+        const save = document.createElement("a");
+        save.href = url;
+        save.download = link.download;
+        document.body.append(save);
+        save.click();
+        save.remove();
+        setTimeout(() => URL.revokeObjectURL(url), 60_000);
+      } catch (err) {
+        showError(err);
+      }
+    });
   }
 }
 

@@ -146,7 +146,8 @@ async function poll(token) {
     }
   } catch (err) {
     showError(err);
-    if (err instanceof ApiError && err.status === 404) return;
+    // Gone, or refused: polling again would only repeat it (a new token reopens the scene).
+    if (err instanceof ApiError && (err.status === 404 || err.status === 401 || err.status === 403)) return;
   }
   state.pollTimer = setTimeout(() => poll(token), POLL_MS);
 }

@@ -18,6 +18,8 @@ export function showError(err) {
   box.hidden = false;
   box.textContent = err instanceof ApiError ? `${err.code}: ${err.serverMessage}` : String(err.message || err);
   box.dataset.code = err.code || "";
+  // A refused token: point at the field that fixes it.
+  if (err instanceof ApiError && err.status === 401) $("token").setAttribute("aria-invalid", "true");
 }
 
 export function setBuildStatus(scene) {

@@ -32,6 +32,7 @@ add_test(NAME clients_cpp_example
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME browser_web_viewer
   COMMAND ${PM_BROWSER_PYTHON} ${pm_pytest} ${CMAKE_CURRENT_SOURCE_DIR}/test_web_viewer.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/test_web_viewer_token.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
 set_tests_properties(clients_python clients_cpp_example PROPERTIES LABELS clients)

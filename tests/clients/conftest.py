@@ -62,6 +62,43 @@ def make_glb(gltf: Path, out: Path) -> Path:
     return out
 
 
+def find_browser() -> tuple[str | None, str | None]:
+    """(chromium, chromedriver) paths, either None when not installed."""
+    import shutil
+    chrome = next((p for p in (os.environ.get("CHROME_BIN"), shutil.which("chromium"),
+                               shutil.which("chromium-browser"), shutil.which("google-chrome")) if p), None)
+    driver = next((p for p in (os.environ.get("CHROMEDRIVER"), shutil.which("chromedriver"),
+                               "/usr/lib/chromium/chromedriver") if p and os.path.exists(p)), None)
+    return chrome, driver
+
+
+def start_chromium(url: str):
+    """A headless Chromium (Selenium) showing url; skips the test with the reason
+    when selenium, chromium or chromedriver is missing or does not start."""
+    pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
+    from selenium import webdriver
+    from selenium.common.exceptions import WebDriverException
+    from selenium.webdriver.chrome.service import Service as ChromeService
+    chrome, driver_path = find_browser()
+    if chrome is None or driver_path is None:
+        pytest.skip("chromium and chromium-driver not installed (apt-get install chromium chromium-driver)")
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = chrome
+    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu",
+                "--window-size=1280,1000", "--disable-extensions", "--no-first-run"):
+        opts.add_argument(arg)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    try:
+        # An explicit driver path: Selenium Manager must not try the network.
+        d = webdriver.Chrome(service=ChromeService(executable_path=driver_path), options=opts)
+    except WebDriverException as e:
+        pytest.skip(f"chromium did not start: {e.msg}")
+    d.set_page_load_timeout(30)
+    d.set_script_timeout(30)
+    d.get(url)
+    return d
+
+
 def free_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))

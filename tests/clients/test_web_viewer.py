@@ -11,33 +11,22 @@ from __future__ import annotations
 
 import math
 import os
-import shutil
 from pathlib import Path
 
 import pytest
 
-from conftest import REPO, SMALL_PHOTONS, Photonmapd, make_glb
+from conftest import REPO, SMALL_PHOTONS, Photonmapd, make_glb, start_chromium
 
 selenium = pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
-from selenium import webdriver  # noqa: E402
-from selenium.common.exceptions import TimeoutException, WebDriverException  # noqa: E402
+from selenium.common.exceptions import TimeoutException  # noqa: E402
 from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
 from selenium.webdriver.common.actions.wheel_input import ScrollOrigin  # noqa: E402
-from selenium.webdriver.chrome.service import Service as ChromeService  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.support.ui import Select, WebDriverWait  # noqa: E402
 
 WEB_DIR = REPO / "clients" / "web"
 BUILD_TIMEOUT = 90   # seconds for the small Cornell build (a few seconds on 2 cores)
 FRAME_TIMEOUT = 45   # seconds for one 64x64 frame, however busy the machine
-
-
-def find_browser() -> tuple[str | None, str | None]:
-    chrome = next((p for p in (os.environ.get("CHROME_BIN"), shutil.which("chromium"),
-                               shutil.which("chromium-browser"), shutil.which("google-chrome")) if p), None)
-    driver = next((p for p in (os.environ.get("CHROMEDRIVER"), shutil.which("chromedriver"),
-                               "/usr/lib/chromium/chromedriver") if p and os.path.exists(p)), None)
-    return chrome, driver
 
 
 @pytest.fixture(scope="module")
@@ -58,23 +47,7 @@ def web_server(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def browser(web_server):
-    chrome, driver_path = find_browser()
-    if chrome is None or driver_path is None:
-        pytest.skip("chromium and chromium-driver not installed (apt-get install chromium chromium-driver)")
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = chrome
-    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu",
-                "--window-size=1280,1000", "--disable-extensions", "--no-first-run"):
-        opts.add_argument(arg)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    try:
-        # An explicit driver path: Selenium Manager must not try the network.
-        d = webdriver.Chrome(service=ChromeService(executable_path=driver_path), options=opts)
-    except WebDriverException as e:
-        pytest.skip(f"chromium did not start: {e.msg}")
-    d.set_page_load_timeout(30)
-    d.set_script_timeout(30)
-    d.get(web_server + "/")
+    d = start_chromium(web_server + "/")
     yield d
     d.quit()
 
