@@ -17,6 +17,17 @@ endif()
 find_package(embree 3 REQUIRED CONFIG)
 add_executable(perf_bench perf_bench.cpp)
 target_link_libraries(perf_bench PRIVATE photonmap_internal embree pm_flann)
+# CI smoke: every section at 32x32 with a 3-pose orbit. Fails on a non-zero
+# exit or when a bitwise check (cached == cold, warm orbit pose == fresh
+# maps) prints 0.
+if(PHOTONMAP_BUILD_TESTS)
+  add_test(NAME perf_bench_smoke
+    COMMAND perf_bench --scene ${PROJECT_SOURCE_DIR}/scenes/cornell-glass/cornell-glass.gltf
+      --reference ${PROJECT_SOURCE_DIR}/scenes/cornell-glass/reference.exr
+      --quality preview --size 32 --orbit 3 --json ${CMAKE_BINARY_DIR}/perf_bench_smoke.json)
+  set_tests_properties(perf_bench_smoke PROPERTIES LABELS "bench" TIMEOUT 600
+    FAIL_REGULAR_EXPRESSION "_bitwise +0")
+endif()
 
 # Load time of one glTF/GLB (docs/gltf-mapping.md: one JSON parse per load).
 add_executable(load_bench load_bench.cpp)

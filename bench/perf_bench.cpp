@@ -43,7 +43,10 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -311,186 +314,232 @@ void bench_flann(const pm::PhotonMaps& maps, const RayBatch& b, const pm::Render
     rep.num("caustic_estimate_us_per_sample", est / n * 1e6);
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
+struct Options {
     std::string scene_path, ref_path, json_path, quality = "default";
     int size = 512, orbit_frames = 24, spp = 0, area_samples = 0, max_spp = -1;
     double adaptive_error = 0.0;
-    bool quick = false;
+    bool quick = false; // cold, cached and noise only
+};
+
+// nullopt after printing why: the caller exits 2.
+std::optional<Options> parse_args(int argc, char** argv) {
+    Options o;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string {
             if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
             return argv[++i];
         };
-        if (a == "--scene") scene_path = next();
-        else if (a == "--reference") ref_path = next();
-        else if (a == "--json") json_path = next();
-        else if (a == "--quality") quality = next();
-        else if (a == "--size") size = std::stoi(next());
-        else if (a == "--orbit") orbit_frames = std::max(2, std::stoi(next()));
-        else if (a == "--spp") spp = std::stoi(next());               // override the preset (tuning)
-        else if (a == "--area-samples") area_samples = std::stoi(next());
-        else if (a == "--max-spp") max_spp = std::stoi(next());
-        else if (a == "--adaptive-error") adaptive_error = std::stod(next());
-        else if (a == "--quick") quick = true;                       // cold, cached and noise only
+        if (a == "--scene") o.scene_path = next();
+        else if (a == "--reference") o.ref_path = next();
+        else if (a == "--json") o.json_path = next();
+        else if (a == "--quality") o.quality = next();
+        else if (a == "--size") o.size = std::stoi(next());
+        else if (a == "--orbit") o.orbit_frames = std::max(2, std::stoi(next()));
+        else if (a == "--spp") o.spp = std::stoi(next());               // override the preset (tuning)
+        else if (a == "--area-samples") o.area_samples = std::stoi(next());
+        else if (a == "--max-spp") o.max_spp = std::stoi(next());
+        else if (a == "--adaptive-error") o.adaptive_error = std::stod(next());
+        else if (a == "--quick") o.quick = true;
         else {
             std::cerr << "usage: perf_bench --scene S.gltf [--reference R.exr] [--size N] [--quality Q] "
                          "[--orbit N] [--json out.json]\n";
-            return 2;
+            return std::nullopt;
         }
     }
-    if (scene_path.empty()) {
+    if (o.scene_path.empty()) {
         std::cerr << "perf_bench: --scene is required\n";
-        return 2;
+        return std::nullopt;
     }
+    return o;
+}
+
+// What every measurement renders with: the preset, then the overrides.
+struct Setup {
+    pm::PhotonSettings ps;
+    pm::RenderSettings rs;
+    pm::RenderOptions ro;
+    std::optional<pm::Image> ref; // the reference at the benchmark's size
+};
+
+Setup make_setup(const Options& o, Report& rep) {
+    Setup s;
+    pm::apply_quality(o.quality, s.ps, s.rs);
+    s.rs.width = s.rs.height = o.size;
+    if (o.spp > 0) s.rs.spp = o.spp;
+    if (o.area_samples > 0) s.rs.area_samples = o.area_samples;
+    if (o.max_spp >= 0) s.rs.max_spp = o.max_spp;
+    if (o.adaptive_error > 0.0) s.rs.adaptive_error = o.adaptive_error;
+    rep.num("spp", s.rs.spp);
+    rep.num("max_spp", s.rs.max_spp);
+    rep.num("adaptive_error", s.rs.adaptive_error);
+    s.ro.photons_view = false; // what a PNG request of the combined image asks for
+    if (!o.ref_path.empty()) {
+        s.ref = pm::read_exr(o.ref_path);
+        if (s.ref->width != o.size) s.ref = pm::downsample(*s.ref, s.ref->width / o.size);
+    }
+    return s;
+}
+
+// The scene and maps of the cold run, which the later measurements reuse.
+struct Loaded {
+    std::shared_ptr<const pm::Scene> scene;
+    std::shared_ptr<const pm::PhotonMaps> maps;
+    pm::Frame cold_frame;
+    float diagonal = 0.0f;
+};
+
+// Cold: load + maps + first frame.
+Loaded bench_cold(const std::string& scene_path, const Setup& s, Report& rep) {
+    Loaded l;
+    Timed load, build, first;
+    const Timed cold = timed([&] {
+        load = timed([&] { l.scene = pm::Scene::load(scene_path); });
+        build = timed([&] { l.maps = pm::PhotonMaps::build(*l.scene, s.ps); });
+        first = timed([&] { l.cold_frame = pm::render(*l.scene, *l.maps, l.scene->camera(), s.rs, s.ro); });
+    });
+    l.diagonal = std::max(l.scene->data().bounds.diagonal(), 1e-30f);
+    rep.timed("cold_total", cold);
+    rep.timed("cold_load", load);
+    rep.timed("cold_maps", build);
+    rep.timed("cold_first_frame", first);
+    return l;
+}
+
+// The same pose again with warm maps and caches (and, unless quick, with the
+// record caches off); returns the cached frame.
+pm::Frame bench_cached(const Loaded& l, const Setup& s, bool quick, Report& rep) {
+    pm::Frame cached_frame;
+    const Timed cached = timed([&] { cached_frame = pm::render(*l.scene, *l.maps, l.scene->camera(), s.rs, s.ro); });
+    rep.timed("cached_frame", cached);
+    rep.num("cached_mean_spp", cached_frame.mean_spp);
+    rep.num("cached_equals_cold_bitwise", same_bits(l.cold_frame, cached_frame));
+    if (s.ref) rep.num("cached_rmse", pm::rmse(cached_frame.layer(pm::Layer::combined), *s.ref));
+    if (!quick) {
+        pm::RenderOptions nocache = s.ro;
+        nocache.record_caches = false;
+        pm::Frame plain;
+        const Timed uncached = timed([&] { plain = pm::render(*l.scene, *l.maps, l.scene->camera(), s.rs, nocache); });
+        rep.timed("no_cache_frame", uncached);
+        if (s.ref) rep.num("no_cache_rmse", pm::rmse(plain.layer(pm::Layer::combined), *s.ref));
+    }
+    return cached_frame;
+}
+
+// Noise between two pixel seeds of one pose; the cached layers do not
+// change with the seed (no flicker from the caches).
+void bench_seed_noise(const Loaded& l, const Setup& s, const pm::Frame& cached_frame, Report& rep) {
+    pm::RenderSettings rs2 = s.rs;
+    rs2.seed = s.rs.seed + 1;
+    const pm::Frame other = pm::render(*l.scene, *l.maps, l.scene->camera(), rs2, s.ro);
+    for (pm::Layer layer : pm::kAllLayers)
+        if (other.has(layer) && cached_frame.has(layer))
+            rep.num("seed_noise_rmse_" + pm::to_string(layer), pm::rmse(other.layer(layer), cached_frame.layer(layer)));
+}
+
+// Orbit from fresh maps: frame 1 fills the caches; then one pose after the
+// orbit (warm) against the same pose from brand-new maps, bit for bit.
+void bench_orbit(const Loaded& l, const Setup& s, int orbit_frames, Report& rep) {
+    const pm::Scene& scene = *l.scene;
+    const auto poses = orbit(scene, scene.camera(), orbit_frames, 0.35f);
+    auto fresh = pm::PhotonMaps::build(scene, s.ps);
+    std::vector<double> wall, cpu;
+    for (const pm::Camera& c : poses) {
+        const Timed t = timed([&] { (void)pm::render(scene, *fresh, c, s.rs, s.ro); });
+        wall.push_back(t.wall);
+        cpu.push_back(t.cpu);
+    }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    const std::vector<double> rest_w(wall.begin() + 1, wall.end()), rest_c(cpu.begin() + 1, cpu.end());
+    rep.num("orbit_frames", orbit_frames);
+    rep.num("orbit_frame1_wall_s", wall[0]);
+    rep.num("orbit_frame1_cpu_s", cpu[0]);
+    rep.num("orbit_framek_median_wall_s", median(rest_w));
+    rep.num("orbit_framek_median_cpu_s", median(rest_c));
+    rep.num("orbit_ratio_cpu", median(rest_c) / cpu[0]);
+    rep.num("orbit_gather_records_filled", double(fresh->data().gather_cache ? fresh->data().gather_cache->filled() : 0));
+    rep.num("orbit_gather_records", double(fresh->data().gather_cache ? fresh->data().gather_cache->size() : 0));
+    const pm::Camera& probe = poses[poses.size() / 2];
+    const pm::Frame warm = pm::render(scene, *fresh, probe, s.rs, s.ro);
+    auto fresh2 = pm::PhotonMaps::build(scene, s.ps);
+    const pm::Frame cold2 = pm::render(scene, *fresh2, probe, s.rs, s.ro);
+    rep.num("orbit_pose_warm_equals_fresh_bitwise", same_bits(warm, cold2));
+}
+
+// Raw Embree and bare FLANN, single thread, best of several passes.
+void bench_raw_libraries(const Loaded& l, const Setup& s, int size, Report& rep) {
+    const int w = std::min(size, 256);
+    const RayBatch batch = make_rays(*l.scene, l.scene->camera(), w, w);
+    bench_embree(*l.scene, batch, rep);
+    bench_flann(*l.maps, batch, s.rs, l.diagonal, rep);
+}
+
+// Thread scaling (wall; meaningful only on an otherwise idle machine).
+void bench_threads(const Loaded& l, const Setup& s, Report& rep) {
+    Timed b1, b2, r1, r2;
+    pm::BuildOptions bo1, bo2;
+    bo1.threads.threads = 1;
+    bo2.threads.threads = 2;
+    b1 = timed([&] { (void)pm::PhotonMaps::build(*l.scene, s.ps, bo1); });
+    b2 = timed([&] { (void)pm::PhotonMaps::build(*l.scene, s.ps, bo2); });
+    pm::RenderOptions o1 = s.ro, o2 = s.ro;
+    o1.threads.threads = 1;
+    o2.threads.threads = 2;
+    r1 = timed([&] { (void)pm::render(*l.scene, *l.maps, l.scene->camera(), s.rs, o1); });
+    r2 = timed([&] { (void)pm::render(*l.scene, *l.maps, l.scene->camera(), s.rs, o2); });
+    rep.timed("threads1_maps", b1);
+    rep.timed("threads2_maps", b2);
+    rep.num("threads_maps_speedup", b1.wall / b2.wall);
+    rep.timed("threads1_frame", r1);
+    rep.timed("threads2_frame", r2);
+    rep.num("threads_frame_speedup", r1.wall / r2.wall);
+}
+
+// Memory per stored photon.
+void report_memory(const pm::PhotonMaps& maps, Report& rep) {
+    const auto& md = maps.data();
+    const std::size_t stored = md.global.size() + md.caustic.size();
+    // Trees: FLANN's nodes, index and coordinates (the positions);
+    // stores: the photon maps, i.e. trees plus packed photons.
+    const std::size_t trees = md.global.tree().bytes() + md.caustic.tree().bytes() + md.irradiance.tree().bytes();
+    const std::size_t stores = md.global.bytes() + md.caustic.bytes();
+    std::size_t caches = 0;
+    for (const auto* c : {&md.gather_cache, &md.caustic_cache})
+        if (*c) caches += (*c)->bytes();
+    rep.num("photons_stored", double(stored));
+    rep.num("map_bytes", double(maps.bytes()));
+    rep.num("bytes_per_photon", double(maps.bytes()) / double(std::max<std::size_t>(stored, 1)));
+    rep.num("bytes_per_photon_trees", double(trees) / double(std::max<std::size_t>(stored, 1)));
+    rep.num("bytes_per_photon_caches", double(caches) / double(std::max<std::size_t>(stored, 1)));
+    rep.num("bytes_per_photon_store", double(stores) / double(std::max<std::size_t>(stored, 1)));
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const std::optional<Options> o = parse_args(argc, argv);
+    if (!o) return 2;
     try {
         Report rep;
         rep.str("load_at_start", uptime());
-        rep.str("scene", scene_path);
-        rep.str("quality", quality);
-        rep.num("size", size);
-        pm::PhotonSettings ps;
-        pm::RenderSettings rs;
-        pm::apply_quality(quality, ps, rs);
-        rs.width = rs.height = size;
-        if (spp > 0) rs.spp = spp;
-        if (area_samples > 0) rs.area_samples = area_samples;
-        if (max_spp >= 0) rs.max_spp = max_spp;
-        if (adaptive_error > 0.0) rs.adaptive_error = adaptive_error;
-        rep.num("spp", rs.spp);
-        rep.num("max_spp", rs.max_spp);
-        rep.num("adaptive_error", rs.adaptive_error);
-        pm::RenderOptions ro;
-        ro.photons_view = false; // what a PNG request of the combined image asks for
-        std::optional<pm::Image> ref;
-        if (!ref_path.empty()) {
-            ref = pm::read_exr(ref_path);
-            if (ref->width != size) ref = pm::downsample(*ref, ref->width / size);
+        rep.str("scene", o->scene_path);
+        rep.str("quality", o->quality);
+        rep.num("size", o->size);
+        const Setup s = make_setup(*o, rep);
+        const Loaded l = bench_cold(o->scene_path, s, rep);
+        const pm::Frame cached_frame = bench_cached(l, s, o->quick, rep);
+        bench_seed_noise(l, s, cached_frame, rep);
+        if (!o->quick) {
+            bench_orbit(l, s, o->orbit_frames, rep);
+            bench_raw_libraries(l, s, o->size, rep);
+            bench_threads(l, s, rep);
         }
-
-        // Cold: load + maps + first frame.
-        std::shared_ptr<const pm::Scene> scene;
-        std::shared_ptr<const pm::PhotonMaps> maps;
-        pm::Frame cold_frame;
-        Timed load, build, first;
-        const Timed cold = timed([&] {
-            load = timed([&] { scene = pm::Scene::load(scene_path); });
-            build = timed([&] { maps = pm::PhotonMaps::build(*scene, ps); });
-            first = timed([&] { cold_frame = pm::render(*scene, *maps, scene->camera(), rs, ro); });
-        });
-        const float diagonal = std::max(scene->data().bounds.diagonal(), 1e-30f);
-        rep.timed("cold_total", cold);
-        rep.timed("cold_load", load);
-        rep.timed("cold_maps", build);
-        rep.timed("cold_first_frame", first);
-        pm::Frame cached_frame;
-        const Timed cached = timed([&] { cached_frame = pm::render(*scene, *maps, scene->camera(), rs, ro); });
-        rep.timed("cached_frame", cached);
-        rep.num("cached_mean_spp", cached_frame.mean_spp);
-        rep.num("cached_equals_cold_bitwise", same_bits(cold_frame, cached_frame));
-        if (ref) rep.num("cached_rmse", pm::rmse(cached_frame.layer(pm::Layer::combined), *ref));
-        if (!quick) {
-            pm::RenderOptions nocache = ro;
-            nocache.record_caches = false;
-            pm::Frame plain;
-            const Timed uncached = timed([&] { plain = pm::render(*scene, *maps, scene->camera(), rs, nocache); });
-            rep.timed("no_cache_frame", uncached);
-            if (ref) rep.num("no_cache_rmse", pm::rmse(plain.layer(pm::Layer::combined), *ref));
-        }
-
-        // Noise between two pixel seeds of one pose; the cached layers do not
-        // change with the seed (no flicker from the caches).
-        {
-            pm::RenderSettings rs2 = rs;
-            rs2.seed = rs.seed + 1;
-            const pm::Frame other = pm::render(*scene, *maps, scene->camera(), rs2, ro);
-            for (pm::Layer l : pm::kAllLayers)
-                if (other.has(l) && cached_frame.has(l))
-                    rep.num("seed_noise_rmse_" + pm::to_string(l), pm::rmse(other.layer(l), cached_frame.layer(l)));
-        }
-
-        // Orbit from fresh maps: frame 1 fills the caches.
-        if (!quick) {
-            const auto poses = orbit(*scene, scene->camera(), orbit_frames, 0.35f);
-            auto fresh = pm::PhotonMaps::build(*scene, ps);
-            std::vector<double> wall, cpu;
-            for (const pm::Camera& c : poses) {
-                const Timed t = timed([&] { (void)pm::render(*scene, *fresh, c, rs, ro); });
-                wall.push_back(t.wall);
-                cpu.push_back(t.cpu);
-            }
-            auto median = [](std::vector<double> v) {
-                std::sort(v.begin(), v.end());
-                return v[v.size() / 2];
-            };
-            const std::vector<double> rest_w(wall.begin() + 1, wall.end()), rest_c(cpu.begin() + 1, cpu.end());
-            rep.num("orbit_frames", orbit_frames);
-            rep.num("orbit_frame1_wall_s", wall[0]);
-            rep.num("orbit_frame1_cpu_s", cpu[0]);
-            rep.num("orbit_framek_median_wall_s", median(rest_w));
-            rep.num("orbit_framek_median_cpu_s", median(rest_c));
-            rep.num("orbit_ratio_cpu", median(rest_c) / cpu[0]);
-            rep.num("orbit_gather_records_filled", double(fresh->data().gather_cache ? fresh->data().gather_cache->filled() : 0));
-            rep.num("orbit_gather_records", double(fresh->data().gather_cache ? fresh->data().gather_cache->size() : 0));
-            // Same pose after the orbit (warm) vs from brand-new maps: the same bits.
-            const pm::Camera& probe = poses[poses.size() / 2];
-            const pm::Frame warm = pm::render(*scene, *fresh, probe, rs, ro);
-            auto fresh2 = pm::PhotonMaps::build(*scene, ps);
-            const pm::Frame cold2 = pm::render(*scene, *fresh2, probe, rs, ro);
-            rep.num("orbit_pose_warm_equals_fresh_bitwise", same_bits(warm, cold2));
-        }
-
-        // Raw Embree and bare FLANN, single thread, best of several passes.
-        if (!quick) {
-            const int w = std::min(size, 256);
-            const RayBatch batch = make_rays(*scene, scene->camera(), w, w);
-            bench_embree(*scene, batch, rep);
-            bench_flann(*maps, batch, rs, diagonal, rep);
-        }
-
-        // Thread scaling (wall; meaningful only on an otherwise idle machine).
-        if (!quick) {
-            Timed b1, b2, r1, r2;
-            pm::BuildOptions bo1, bo2;
-            bo1.threads.threads = 1;
-            bo2.threads.threads = 2;
-            b1 = timed([&] { (void)pm::PhotonMaps::build(*scene, ps, bo1); });
-            b2 = timed([&] { (void)pm::PhotonMaps::build(*scene, ps, bo2); });
-            pm::RenderOptions o1 = ro, o2 = ro;
-            o1.threads.threads = 1;
-            o2.threads.threads = 2;
-            r1 = timed([&] { (void)pm::render(*scene, *maps, scene->camera(), rs, o1); });
-            r2 = timed([&] { (void)pm::render(*scene, *maps, scene->camera(), rs, o2); });
-            rep.timed("threads1_maps", b1);
-            rep.timed("threads2_maps", b2);
-            rep.num("threads_maps_speedup", b1.wall / b2.wall);
-            rep.timed("threads1_frame", r1);
-            rep.timed("threads2_frame", r2);
-            rep.num("threads_frame_speedup", r1.wall / r2.wall);
-        }
-
-        // Memory per stored photon.
-        {
-            const auto& md = maps->data();
-            const std::size_t stored = md.global.size() + md.caustic.size();
-            // Trees: FLANN's nodes, index and coordinates (the positions);
-            // stores: the photon maps, i.e. trees plus packed photons.
-            const std::size_t trees = md.global.tree().bytes() + md.caustic.tree().bytes() + md.irradiance.tree().bytes();
-            const std::size_t stores = md.global.bytes() + md.caustic.bytes();
-            std::size_t caches = 0;
-            for (const auto* c : {&md.gather_cache, &md.caustic_cache})
-                if (*c) caches += (*c)->bytes();
-            rep.num("photons_stored", double(stored));
-            rep.num("map_bytes", double(maps->bytes()));
-            rep.num("bytes_per_photon", double(maps->bytes()) / double(std::max<std::size_t>(stored, 1)));
-            rep.num("bytes_per_photon_trees", double(trees) / double(std::max<std::size_t>(stored, 1)));
-            rep.num("bytes_per_photon_caches", double(caches) / double(std::max<std::size_t>(stored, 1)));
-            rep.num("bytes_per_photon_store", double(stores) / double(std::max<std::size_t>(stored, 1)));
-        }
+        report_memory(*l.maps, rep);
         rep.str("load_at_end", uptime());
-        if (!json_path.empty()) std::ofstream(json_path) << rep.json();
+        if (!o->json_path.empty()) std::ofstream(o->json_path) << rep.json();
         return 0;
     } catch (const std::exception& e) {
         std::cerr << "perf_bench: " << e.what() << "\n";
