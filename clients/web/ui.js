@@ -53,18 +53,22 @@ export function setSceneInfo(scene) {
     rows.push(["photons", `global ${p.global_stored ?? 0}, caustic ${p.caustic_stored ?? 0}`]);
   }
   if (scene.effects) {
-    rows.push(["effects", Object.entries(scene.effects).filter(([, d]) => d && d.enabled).map(([k]) => k).join(", ") || "none"]);
+    // The server's effect table rows: names as sent, the descriptions as the tooltip.
+    const on = Object.entries(scene.effects).filter(([, d]) => d && d.enabled);
+    rows.push(["effects", on.map(([k]) => k).join(", ") || "none",
+      on.map(([k, d]) => `${k}: ${d.description || d.reason || ""}`).join("\n")]);
   }
   if (scene.timings) {
     const total = Object.values(scene.timings).reduce((a, b) => a + Number(b), 0);
     rows.push(["build", `${total.toFixed(2)} s`]);
   }
   for (const w of scene.warnings || []) rows.push(["warning", w]);
-  for (const [k, v] of rows) {
+  for (const [k, v, title] of rows) {
     const dt = document.createElement("dt");
     dt.textContent = k;
     const dd = document.createElement("dd");
     dd.textContent = v;
+    if (title) dd.title = title;
     dl.append(dt, dd);
   }
 }

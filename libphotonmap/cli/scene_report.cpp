@@ -54,19 +54,12 @@ void print_textures(const Scene& scene) {
 }
 
 void print_effects(const Effects& fx) {
-    auto line = [](const char* name, const EffectDecision& d) {
-        std::fprintf(stderr, "  %-12s %-3s  %s\n", name, d.enabled ? "yes" : "no", d.reason.c_str());
-    };
     std::fprintf(stderr, "effects:\n");
-    line("light", fx.light_reaches_scene);
-    line("caustics", fx.caustics);
-    line("diffuse", fx.diffuse);
-    line("specular", fx.specular);
-    line("refraction", fx.refraction);
-    line("glossy", fx.glossy);
-    line("emission", fx.emission);
-    line("environment", fx.environment);
-    line("media", fx.media);
+    for (const EffectInfo& e : kEffects) {
+        const EffectDecision& d = fx.*e.decision;
+        std::fprintf(stderr, "  %-19s %-3s  %s\n", std::string(e.name).c_str(), d.enabled ? "yes" : "no",
+                     d.reason.c_str());
+    }
 }
 
 } // namespace pm::cli

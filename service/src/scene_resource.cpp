@@ -1,6 +1,7 @@
 #include "scene_resource.hpp"
 #include "request_cost.hpp"
 
+#include <photonmap/effects.hpp>
 #include <photonmap/layers.hpp>
 #include <photonmap/settings_io.hpp>
 
@@ -23,6 +24,22 @@ nlohmann::json layer_catalog() {
     return out;
 }
 
+// The scene's decisions (as stored at upload) with each effect's row of the
+// library's table: what it is, the work it costs and the layers it can give.
+nlohmann::json effects_with_table(nlohmann::json effects) {
+    if (!effects.is_object()) return nlohmann::json::object();
+    for (const pm::EffectInfo& e : pm::kEffects) {
+        const auto it = effects.find(std::string(e.name));
+        if (it == effects.end() || !it->is_object()) continue;
+        nlohmann::json layers = nlohmann::json::array();
+        for (const pm::Layer l : pm::effect_layers(e)) layers.push_back(pm::to_string(l));
+        (*it)["description"] = std::string(e.description);
+        (*it)["work"] = std::string(e.work);
+        (*it)["layers"] = layers;
+    }
+    return effects;
+}
+
 } // namespace
 
 nlohmann::json summarize(const pm::Scene& scene) {
@@ -34,20 +51,12 @@ nlohmann::json summarize(const pm::Scene& scene) {
     for (const pm::Camera& c : scene.cameras())
         cameras.push_back({{"name", c.name}, {"eye", vec(c.eye)}, {"target", vec(c.eye + c.forward)},
                            {"up", vec(c.up)}, {"yfov", c.yfov}});
+    nlohmann::json effects = nlohmann::json::object();
+    for (const pm::EffectInfo& e : pm::kEffects) effects[std::string(e.name)] = decision(fx.*e.decision);
+    effects["lights"] = {{"point", fx.point_lights}, {"spot", fx.spot_lights}, {"directional", fx.directional_lights},
+                         {"area", fx.area_lights}, {"environment", fx.environment_light}};
     return {
-        {"effects",
-         {{"light_reaches_scene", decision(fx.light_reaches_scene)},
-          {"caustics", decision(fx.caustics)},
-          {"diffuse", decision(fx.diffuse)},
-          {"specular", decision(fx.specular)},
-          {"refraction", decision(fx.refraction)},
-          {"glossy", decision(fx.glossy)},
-          {"emission", decision(fx.emission)},
-          {"environment", decision(fx.environment)},
-          {"media", decision(fx.media)},
-          {"lights",
-           {{"point", fx.point_lights}, {"spot", fx.spot_lights}, {"directional", fx.directional_lights},
-            {"area", fx.area_lights}, {"environment", fx.environment_light}}}}},
+        {"effects", effects},
         {"default_light", scene.default_light()},
         {"cameras", cameras.size()},
         {"camera_poses", cameras},
@@ -68,7 +77,7 @@ nlohmann::json scene_resource(const StoredScene& stored, const std::optional<Cac
         {"status", entry ? to_string(entry->status) : "stored"},
         {"progress", entry ? entry->progress : 0.0},
         {"photon_settings", nlohmann::json::parse(pm::to_json(stored.photon_settings))},
-        {"effects", sum.value("effects", nlohmann::json::object())},
+        {"effects", effects_with_table(sum.value("effects", nlohmann::json::object()))},
         {"cameras", sum.value("cameras", 0)},
         {"camera_poses", sum.value("camera_poses", nlohmann::json::array())},
         {"triangles", sum.value("triangles", 0)},

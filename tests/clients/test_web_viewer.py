@@ -118,6 +118,12 @@ def test_upload_through_file_input_builds_and_shows_a_frame(browser, scene_path)
     assert Select(browser.find_element(By.ID, "scene-select")).first_selected_option.get_attribute("value")
     # Cornell-glass calls for every layer but emission may be absent; caustics are there.
     assert browser.find_element(By.CSS_SELECTOR, '#layers button[data-layer="caustic"]').is_enabled()
+    # The scene info names the enabled effects, described by the server's effect table.
+    effects = browser.execute_script(
+        "const dt = [...document.querySelectorAll('#scene-info dt')].find((d) => d.textContent === 'effects');"
+        "return dt ? [dt.nextElementSibling.textContent, dt.nextElementSibling.title] : null")
+    assert effects and "caustics" in effects[0].split(", "), effects
+    assert "caustics: a specular or transmissive surface" in effects[1], effects
     assert severe_console_errors(browser) == []
 
 

@@ -136,3 +136,34 @@ TEST(Effects, GlossyAndLightTypesAreReported) {
     EXPECT_FALSE(fx.area_lights);
     EXPECT_FALSE(fx.emission.enabled);
 }
+
+TEST(EffectTable, RowsAreDistinctAndDescribed) {
+    for (std::size_t i = 0; i < pm::kEffectCount; ++i) {
+        const pm::EffectInfo& e = pm::kEffects[i];
+        EXPECT_FALSE(e.description.empty()) << e.name;
+        EXPECT_FALSE(e.work.empty()) << e.name;
+        for (std::size_t j = 0; j < i; ++j) {
+            EXPECT_NE(e.name, pm::kEffects[j].name);
+            EXPECT_NE(e.decision, pm::kEffects[j].decision) << e.name << " and " << pm::kEffects[j].name;
+        }
+    }
+}
+
+// The table's `layers` are what the render plan gives: every planned layer
+// but combined is one an enabled effect of the scene names.
+TEST(EffectTable, EveryPlannedLayerComesFromAnEnabledEffect) {
+    for (const char* name : {"cornell-empty", "cornell-glass", "cornell-glossy", "spot-glossy"}) {
+        const std::string path = std::string(PHOTONMAP_SCENES_DIR) + "/" + name + "/" + name + ".gltf";
+        const auto scene = pm::Scene::load(path);
+        const auto maps = pm::PhotonMaps::build(*scene, small_settings());
+        pm::RenderOptions all;
+        all.photons_view = true;
+        for (const pm::Layer l : pm::planned_layers(*scene, *maps, all)) {
+            if (l == pm::Layer::combined) continue;
+            const bool named = std::any_of(pm::kEffects.begin(), pm::kEffects.end(), [&](const pm::EffectInfo& e) {
+                return pm::enables(e, l) && (scene->effects().*e.decision).enabled;
+            });
+            EXPECT_TRUE(named) << name << ": layer " << pm::to_string(l) << " is planned, no enabled effect names it";
+        }
+    }
+}

@@ -267,6 +267,24 @@ def test_scene_lists_the_layers_its_frames_have(server, cornell_id):
     assert r.headers["X-Photonmap-Layers"].split(",") == planned
 
 
+def test_scene_effects_carry_the_librarys_table(server, cornell_id):
+    """Each effect is the scene's decision plus its row of the library's table
+    (description, work, layers); the layers named by enabled effects cover the
+    planned ones, so a client needs neither list of its own."""
+    s = server.scene(cornell_id)
+    effects = {k: v for k, v in s["effects"].items() if k != "lights"}
+    assert {"light_reaches_scene", "caustics", "diffuse", "specular", "refraction", "glossy", "emission",
+            "environment", "media"} <= set(effects)
+    table = [layer["name"] for layer in s["layers"]]
+    for name, e in effects.items():
+        assert isinstance(e["enabled"], bool) and e["reason"], name
+        assert e["description"] and e["work"], name
+        assert all(layer in table for layer in e["layers"]), (name, e["layers"])
+    assert effects["caustics"]["layers"] == ["caustic"]
+    named = {layer for e in effects.values() if e["enabled"] for layer in e["layers"]}
+    assert set(s["planned_layers"]) - {"combined"} <= named, (s["planned_layers"], named)
+
+
 def test_frame_waits_for_a_build_then_503(server, cornell_bytes):
     """A frame for a scene still building waits up to `wait`, then 503 with
     Retry-After; deleting the scene cancels the build."""
