@@ -14,6 +14,7 @@ add_library(photonmapd_core STATIC
   src/connection_pool.cpp
   src/content_hash.cpp
   src/frame_job.cpp
+  src/progressive_job.cpp
   src/gltf_precheck.cpp
   src/log_text.cpp
   src/map_cache.cpp

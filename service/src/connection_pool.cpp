@@ -184,6 +184,17 @@ void ConnectionPool::close_after_response() {
     c->close_after = true;
 }
 
+bool ConnectionPool::peer_gone() {
+    const Connection* c = t_connection;
+    if (!c || c->fd < 0) return false;
+    pollfd p{c->fd, POLLIN | POLLRDHUP, 0};
+    if (::poll(&p, 1, 0) <= 0) return false;
+    if (p.revents & (POLLRDHUP | POLLHUP | POLLERR | POLLNVAL)) return true;
+    // Bytes waiting are a request pipelined behind this one: still there.
+    char b = 0;
+    return (p.revents & POLLIN) && ::recvfrom(c->fd, &b, 1, MSG_PEEK | MSG_DONTWAIT, nullptr, nullptr) == 0;
+}
+
 void ConnectionPool::response_written() {
     Connection* c = t_connection;
     if (c) c->pool->finish_response(*c);

@@ -69,6 +69,10 @@ public:
     static void response_written();
     // the request body was left unread: close after this response (lingering)
     static void close_after_response();
+    // The client has closed the connection (or the pool shut it down) while
+    // its response is being written: a poll of the socket, reading nothing.
+    // For long responses, to stop producing what nobody will read.
+    static bool peer_gone();
 
     // For the recv() the HTTP layer sees (http_server.cpp interposes it):
     // false when the connection must read no more (it is closing, or its head

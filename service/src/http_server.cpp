@@ -355,6 +355,25 @@ struct HttpServer::Impl {
         HttpResponse response = router.dispatch(request);
         res.status = response.status;
         for (auto& [k, v] : response.headers) res.set_header(k.c_str(), v);
+        if (response.stream) {
+            // The provider runs on this connection's thread once the headers
+            // are written; httplib frames each write as one chunk.
+            res.set_chunked_content_provider(
+                response.content_type,
+                [stream = std::move(response.stream)](std::size_t, httplib::DataSink& sink) {
+                    StreamWriter w;
+                    w.write = [&sink](std::string_view s) { return sink.write(s.data(), s.size()); };
+                    w.client_gone = [] { return ConnectionPool::peer_gone(); };
+                    try {
+                        stream(w);
+                    } catch (...) {
+                        return false; // the connection is closed without the last chunk
+                    }
+                    sink.done();
+                    return true;
+                });
+            return;
+        }
         if (!response.content_type.empty()) res.set_header("Content-Type", response.content_type);
         res.body = std::move(response.body);
     }

@@ -3,6 +3,7 @@
 // their tests never see cpp-httplib types (only http_server.cpp does).
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -32,11 +33,24 @@ struct HttpRequest {
     const std::string& param(const std::string& name) const { return path_params.at(name); }
 };
 
+// What a streamed body writes through (HttpResponse::stream).
+struct StreamWriter {
+    // Sends bytes at once (one chunk); false once the client is gone or too slow.
+    std::function<bool(std::string_view)> write;
+    // Whether the client has closed its side; never blocks, reads nothing.
+    std::function<bool()> client_gone;
+};
+
 struct HttpResponse {
     int status = 200;
     std::string content_type;
     std::string body;
     std::vector<std::pair<std::string, std::string>> headers;
+    // A body produced while it is sent (chunked transfer coding) instead of
+    // `body`: called once, on the connection's own thread, after the status
+    // and headers went out; it returns when the body is complete or the
+    // client is gone. Destroyed unrun when the body is not wanted (HEAD).
+    std::function<void(StreamWriter&)> stream;
 
     HttpResponse& header(std::string name, std::string value) {
         headers.emplace_back(std::move(name), std::move(value));

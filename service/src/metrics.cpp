@@ -84,6 +84,13 @@ std::string Metrics::prometheus_text() const {
     counter(out, "photonmap_renders_rejected_total", "Frame requests refused because the render queue was full", renders_rejected);
     counter(out, "photonmap_renders_cancelled_total", "Renders cancelled (timeout, shutdown)", renders_cancelled);
     counter(out, "photonmap_scenes_uploaded_total", "New scenes stored", scenes_uploaded);
+    counter(out, "photonmap_progressive_streams_total", "Progressive streams (progressive=1) started", progressive_streams);
+    counter(out, "photonmap_progressive_converged_total", "Converged frames (quality=converge) started",
+            progressive_converged);
+    counter(out, "photonmap_progressive_passes_total", "Passes rendered by progressive streams and converged frames",
+            progressive_passes);
+    counter(out, "photonmap_progressive_abandoned_total",
+            "Progressive streams stopped because the client closed the connection", progressive_abandoned);
 
     std::lock_guard lock(m_mutex);
     for (const Gauge& g : m_gauges) {

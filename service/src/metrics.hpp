@@ -45,6 +45,9 @@ public:
     Counter photons_traced, kdtrees_built;
     Counter frames_rendered, renders_rejected, renders_cancelled;
     Counter scenes_uploaded;
+    // Progressive frames: streams (progressive=1) and converged frames
+    // started, passes rendered, and those ended because the client left.
+    Counter progressive_streams, progressive_converged, progressive_passes, progressive_abandoned;
 
     // Sampled when /metrics is read (cache bytes, queue depth, ...).
     void add_gauge(std::string name, std::string help, std::function<double()> read);

@@ -53,16 +53,35 @@ void validate_settings(const Settings& s) {
     }
 }
 
-// A preset is the baseline wherever `quality` appears; explicit parameters override it.
-void apply_preset(const QueryParams& query, pm::PhotonSettings& photons, pm::RenderSettings& render) {
+// A preset is the baseline wherever `quality` appears; explicit parameters
+// override it. Frames also take `converge` (true returned): the default
+// preset's settings, refined pass by pass.
+bool apply_preset(const QueryParams& query, pm::PhotonSettings& photons, pm::RenderSettings& render,
+                  bool converge_allowed = false) {
+    bool converge = false;
     for (const auto& [key, value] : query) {
         if (key != "quality") continue;
+        if (converge_allowed && value == "converge") {
+            converge = true;
+            pm::apply_quality("default", photons, render);
+            continue;
+        }
         try {
             pm::apply_quality(value, photons, render);
         } catch (const pm::SettingsError& e) {
-            throw QueryError(key, e.what());
+            if (!converge_allowed) throw QueryError(key, e.what());
+            std::string names;
+            for (const std::string& n : pm::quality_names()) names += n + ", ";
+            throw QueryError(key, "quality: '" + value + "' is not one of " + names + "converge");
         }
     }
+    return converge;
+}
+
+bool parse_switch(const std::string& parameter, const std::string& text) {
+    if (text == "1" || text == "true" || text == "on") return true;
+    if (text == "0" || text == "false" || text == "off") return false;
+    throw QueryError(parameter, parameter + ": must be 1 or 0 (true/false, on/off), got '" + text + "'");
 }
 
 int hex_digit(char c) {
@@ -228,7 +247,8 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
     bool has_camera_index = false, has_eye = false, has_target = false, has_up = false, has_yfov = false;
     LookAtCamera look;
     pm::PhotonSettings unused;
-    apply_preset(query, unused, q.render);
+    q.converge = apply_preset(query, unused, q.render, true);
+    bool has_budget = false, has_max_passes = false;
     for (const auto& [key, value] : query) {
         if (key == "quality") continue;
         const bool camera_param = key == "camera" || key == "eye" || key == "target" || key == "up" || key == "yfov";
@@ -284,6 +304,14 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
             const double t = parse_double(key, value);
             if (!(t > 0.0 && t <= 1e6)) throw QueryError(key, "time_budget: must be in (0, 1e6] seconds");
             q.time_budget = t;
+            has_budget = true;
+        } else if (key == "progressive") {
+            q.progressive = parse_switch(key, value);
+        } else if (key == "max_passes") {
+            const std::size_t n = parse_index(key, value);
+            if (n < 1 || n > 100'000) throw QueryError(key, "max_passes: must be in [1, 100000]");
+            q.max_passes = int(n);
+            has_max_passes = true;
         } else if (key == "wait") {
             const double w = parse_double(key, value);
             if (w < 0.0) throw QueryError(key, "wait: must be >= 0 seconds");
@@ -299,10 +327,23 @@ FrameQuery parse_frame_query(const QueryParams& query, const Limits& limits, boo
                 std::string names;
                 for (const std::string& n : pm::render_setting_names()) names += (names.empty() ? "" : ", ") + n;
                 throw QueryError(key, "unknown parameter '" + key + "' (camera, eye, target, up, yfov, layer, "
-                                      "format, exposure, tonemap, aux, wait, region, quality, target_error, time_budget, " +
+                                      "format, exposure, tonemap, aux, wait, region, quality, target_error, time_budget, "
+                                      "progressive, max_passes, " +
                                       names + ")");
             }
         }
+    }
+
+    if (q.progressive || q.converge) {
+        // A path's frames are many short requests; passes belong to one view.
+        if (!camera_allowed)
+            throw QueryError(q.progressive ? "progressive" : "quality",
+                             std::string(q.progressive ? "progressive" : "quality=converge") +
+                                 ": only for /v1/scenes/{id}/frame, not a path's frames");
+        if (!has_budget) q.time_budget = kDefaultProgressiveSeconds;
+        q.time_budget = std::min(q.time_budget, limits.max_progressive_seconds);
+    } else if (has_max_passes) {
+        throw QueryError("max_passes", "max_passes: only with progressive=1 or quality=converge");
     }
 
     // The camera: the scene's camera N, or a look-at pose, never both.

@@ -66,7 +66,18 @@ struct FrameQuery {
     std::optional<pm::PixelRegion> region; // region=x0,y0,x1,y1: only these pixels (a tile)
     double target_error = 0.0;  // target_error=E: add rounds until the frame's estimated RMSE <= E
     double time_budget = 0.0;   // time_budget=S: no round that would end past S seconds
+    // Progressive photon mapping (pm::render_progressive): progressive=1
+    // streams a refinement per pass; quality=converge (the default preset's
+    // settings) answers the last pass's frame alone. Both stop at
+    // max_passes, target_error or time_budget (which then bounds the passes,
+    // defaults to kDefaultProgressiveSeconds and is cut to
+    // --max-progressive-seconds).
+    bool progressive = false;
+    bool converge = false;
+    int max_passes = 0;         // max_passes=N (progressive or converge only)
 };
+
+constexpr double kDefaultProgressiveSeconds = 30.0;
 
 // "x0,y0,x1,y1": integers with x0 < x1, y0 < y1, all >= 0 (the frame's size
 // is checked once width and height are known).

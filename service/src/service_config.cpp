@@ -83,6 +83,8 @@ std::string usage_text() {
   --max-build-seconds S    longest predicted build (default 5 x --request-timeout; more: 413); a build
                            that overruns its prediction past the model's bound is stopped
   --max-frame-seconds S    longest predicted frame (default: --request-timeout; more: 413)
+  --max-progressive-seconds S  longest time_budget of a progressive stream (progressive=1) or a
+                           converged frame (quality=converge); longer ones are cut to it (default 300)
   --cost-scale F           factor on the cost model's predicted seconds, for a machine faster (< 1) or
                            slower (> 1) than the one it was fit on (default 1)
   --request-timeout S      socket read/write timeout and longest wait for a render (default 120)
@@ -137,6 +139,10 @@ bool parse_command_line(int argc, char** argv, ServiceConfig& c) {
         {"--max-build-bytes", [&](auto& f, auto& v) { c.limits.max_build_bytes = parse_bytes(f, v); }},
         {"--max-build-seconds", [&](auto& f, auto& v) { c.limits.max_build_seconds = parse_seconds(f, v); }},
         {"--max-frame-seconds", [&](auto& f, auto& v) { c.limits.max_frame_seconds = parse_seconds(f, v); }},
+        {"--max-progressive-seconds", [&](auto& f, auto& v) {
+             c.limits.max_progressive_seconds = parse_seconds(f, v);
+             if (!(c.limits.max_progressive_seconds > 0.0)) throw UsageError(f + ": must be > 0");
+         }},
         {"--quota-work-seconds", [&](auto& f, auto& v) { c.quotas.work_seconds_per_minute = parse_seconds(f, v); }},
         {"--cost-scale", [&](auto& f, auto& v) {
              c.cost_scale = parse_seconds(f, v);

@@ -32,6 +32,9 @@ struct Limits {
     std::size_t max_build_bytes = 0;                       // --max-build-bytes: predicted build peak
     double max_build_seconds = 0.0;                        // --max-build-seconds: predicted build time
     double max_frame_seconds = 0.0;                        // --max-frame-seconds: predicted frame time
+    // --max-progressive-seconds: the longest time_budget of a progressive
+    // stream or a converged frame (longer ones are cut to it).
+    double max_progressive_seconds = 300.0;
 };
 
 // The flag that sets the limit a scan crossed, for the message of the refusal.

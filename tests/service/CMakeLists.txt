@@ -39,8 +39,16 @@ set(pm_service_env
 
 add_test(NAME service.pytest
   COMMAND ${pm_service_python} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+          --ignore=${CMAKE_CURRENT_SOURCE_DIR}/test_progressive_stream.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(service.pytest PROPERTIES LABELS service TIMEOUT 600 ENVIRONMENT "${pm_service_env}")
+
+# Progressive frames (streams, cancellation, converge) on their own, so that
+# `ctest -L service -R progressive` runs them alone.
+add_test(NAME service.progressive
+  COMMAND ${pm_service_python} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_progressive_stream.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(service.progressive PROPERTIES LABELS service TIMEOUT 600 ENVIRONMENT "${pm_service_env}")
 
 # The soak (~2 minutes): uploads, frames, paths, deletes, bad
 # inputs and slow clients mixed; zero 5xx on valid requests, peak RSS budget.
