@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from . import __version__
 from .camera_path import (DEFAULT_UP, frame_filename, format_from_filename, orbit_poses, orbit_start,
                           parse_vec3, path_body_from_json)
-from .client import DEFAULT_SERVER, LAYERS, Client, Frame
+from .client import DEFAULT_SERVER, FRAME_QUALITIES, LAYERS, Client, Frame
 from .errors import ApiError, BuildFailed, BuildTimeout, PhotonmapError, ServerUnreachable
 from .glb_pack import PackError
 from .progress import ProgressBar
@@ -162,6 +162,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stop before a round of samples would end past S seconds")
     r.add_argument("--estimate", action="store_true",
                    help="print the predicted cost and RMSE of the frame and exit without rendering")
+    r.add_argument("--quality", choices=FRAME_QUALITIES,
+                   help="a preset of the server as baseline for the render settings; converge: refine by "
+                        "progressive passes until --max-passes, --target-error or --time-budget")
+    prog = r.add_argument_group("progressive")
+    prog.add_argument("--progressive", action="store_true",
+                      help="stream refinements (progressive passes), each written over --out as it arrives; "
+                           "--time-budget, --max-passes and --target-error bound the passes")
+    prog.add_argument("--progressive-dir", metavar="DIR",
+                      help="with --progressive: also keep every refinement as DIR/pass_NNNN.EXT")
+    prog.add_argument("--max-passes", type=_positive_int, metavar="N", help="stop after N progressive passes")
 
     pa = command("path", "create a camera path and save its frames")
     pa.add_argument("id", metavar="ID", help="scene id")
@@ -226,6 +236,12 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
             parser.error("render: --eye and --target go together")
         if args.eye is None and (args.up or args.yfov is not None):
             parser.error("render: --up and --yfov need --eye and --target")
+        if args.progressive_dir and not args.progressive:
+            parser.error("render: --progressive-dir needs --progressive")
+        if args.progressive and args.quality == "converge":
+            parser.error("render: --progressive streams the passes; --quality converge answers the last alone")
+        if args.max_passes is not None and not (args.progressive or args.quality == "converge"):
+            parser.error("render: --max-passes needs --progressive or --quality converge")
     elif args.command == "path":
         if args.keyframes is not None and (args.eye or args.target or args.up or args.yfov is not None):
             parser.error("path: --eye/--target/--up/--yfov shape an --orbit; keyframes carry their own")
@@ -303,7 +319,8 @@ def cmd_upload(c: Client, args) -> int:
 
 def cmd_render(c: Client, args) -> int:
     params = dict(camera=args.camera, eye=args.eye, target=args.target, up=args.up, yfov=args.yfov,
-                  target_error=args.target_error, time_budget=args.time_budget, **settings_from_args(args))
+                  target_error=args.target_error, time_budget=args.time_budget, quality=args.quality,
+                  max_passes=args.max_passes, **settings_from_args(args))
     try:
         e = c.estimate(args.id, **params)
         print(f"estimate: frame {e['frame_seconds']:.2f} s, RMSE {e['rmse']:.4f}"
@@ -314,9 +331,39 @@ def cmd_render(c: Client, args) -> int:
             raise
     if args.estimate:
         return EXIT_OK
+    if args.progressive:
+        return render_progressive(c, args, params)
     f = c.frame(args.id, layer=args.layer, format=args.format, wait=args.wait, **params)
     f.save(args.out)
     print(f"wrote {args.out} ({describe_frame(f)})", file=sys.stderr)
+    return EXIT_OK
+
+
+def _write_over(path: str, data: bytes) -> None:
+    """Replaces `path` whole (a viewer watching it never reads half an image)."""
+    tmp = f"{path}.part"
+    with open(tmp, "wb") as f:
+        f.write(data)
+    os.replace(tmp, path)
+
+
+def render_progressive(c: Client, args, params: dict) -> int:
+    if args.progressive_dir:
+        os.makedirs(args.progressive_dir, exist_ok=True)
+    last = None
+    for f in c.frames_progressive(args.id, layer=args.layer, format=args.format, wait=args.wait, **params):
+        _write_over(args.out, f.data)
+        if args.progressive_dir:
+            f.save(os.path.join(args.progressive_dir, f"pass_{f.passes or 0:04d}.{args.format}"))
+        err = f"{f.error:.4f}" if f.error is not None else "?"
+        elapsed = f"{f.elapsed_seconds:.2f} s" if f.elapsed_seconds is not None else "?"
+        print(f"pass {f.passes}: error {err}, {elapsed}"
+              f"{f'; stopped by {f.stopped_by}' if f.stopped_by else ''}", file=sys.stderr)
+        last = f
+    if last is None:
+        _err("the stream ended before its first refinement")
+        return EXIT_API
+    print(f"wrote {args.out} ({describe_frame(last)})", file=sys.stderr)
     return EXIT_OK
 
 

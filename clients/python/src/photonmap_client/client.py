@@ -11,14 +11,14 @@ import socket
 import threading
 import time
 import urllib.parse
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 
 from . import __version__, arrays, png_codec
 from .camera_path import format_vec3
 from .glb_pack import needs_packing, pack_glb
-from .errors import (ApiError, BuildFailed, BuildTimeout, NotReady, QueueFull,
+from .errors import (ApiError, BuildFailed, BuildTimeout, NotReady, PhotonmapError, QueueFull,
                      ServerUnreachable, error_from_response)
 
 DEFAULT_SERVER = "http://127.0.0.1:8080"
@@ -28,6 +28,9 @@ PHOTON_SETTINGS = ("global_photons", "caustic_photons", "max_depth", "global_k",
                    "irradiance_stride", "seed", "caustics", "global_map", "quality")
 #: Quality presets (``quality=`` on uploads and frames).
 QUALITIES = ("preview", "default", "final")
+#: What ``quality=`` takes on frames: the presets, and ``converge`` (the
+#: default preset's settings refined by progressive passes, one image back).
+FRAME_QUALITIES = QUALITIES + ("converge",)
 #: PNG tone curves (``tonemap=``): clip at 1, or the filmic ACES fit.
 TONE_CURVES = ("clip", "aces")
 #: RenderSettings field names accepted by the frame routes.
@@ -97,11 +100,32 @@ class Frame:
     @property
     def stopped_by(self) -> str | None:
         """The rule that ended the frame's sampling: samples, target_error,
-        time_budget, error_floor or round_limit (X-Photonmap-Stopped-By)."""
+        time_budget, error_floor or round_limit (X-Photonmap-Stopped-By); of
+        a progressive frame's passes: max_passes, target_error, time_budget
+        or quota (only on the last refinement of a stream)."""
         for key, value in self.headers.items():
             if key.lower() == "x-photonmap-stopped-by":
                 return value
         return None
+
+    @property
+    def passes(self) -> int | None:
+        """Progressive passes averaged in this image (X-Photonmap-Pass of a
+        streamed refinement, X-Photonmap-Passes of a converged frame)."""
+        v = self._header_float("x-photonmap-pass")
+        if v is None:
+            v = self._header_float("x-photonmap-passes")
+        return None if v is None else int(v)
+
+    @property
+    def elapsed_seconds(self) -> float | None:
+        """Seconds from the request's arrival to this refinement (X-Photonmap-Elapsed-Seconds)."""
+        return self._header_float("x-photonmap-elapsed-seconds")
+
+    @property
+    def last(self) -> bool:
+        """Whether this is a stream's last refinement (it says what stopped it)."""
+        return self.stopped_by is not None
 
     def save(self, path: str | os.PathLike) -> None:
         with open(path, "wb") as f:
@@ -230,7 +254,8 @@ def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = Non
                  wait: float | None = None, quality: str | None = None, exposure: float | None = None,
                  tonemap: str | None = None, aux: bool | None = None,
                  region: Sequence[int] | None = None, target_error: float | None = None,
-                 time_budget: float | None = None, **render_settings) -> dict[str, object]:
+                 time_budget: float | None = None, max_passes: int | None = None,
+                 **render_settings) -> dict[str, object]:
     """Query parameters of the frame routes; checks what the client can check.
 
     ``quality`` a preset (baseline for the render settings), ``exposure`` and
@@ -239,12 +264,18 @@ def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = Non
     ``target_error=E`` adds rounds of samples until the frame's estimated
     RMSE is at most E; ``time_budget=S`` stops before a round would end
     past S seconds (``Frame.stopped_by`` says which rule ended it).
+    ``quality="converge"`` refines the frame by progressive passes until
+    ``max_passes``, ``target_error`` or ``time_budget`` (which then bound the
+    passes) and answers the last one.
     """
     for name, value in (("target_error", target_error), ("time_budget", time_budget)):
         if value is not None and not (isinstance(value, (int, float)) and 0 < value <= 1e6):
             raise ValueError(f"{name} must be a number in (0, 1e6], got {value!r}")
-    if quality is not None and quality not in QUALITIES:
-        raise ValueError(f"unknown quality {quality!r}; one of {', '.join(QUALITIES)}")
+    if max_passes is not None and not (isinstance(max_passes, int) and not isinstance(max_passes, bool)
+                                       and 1 <= max_passes <= 100_000):
+        raise ValueError(f"max_passes must be an integer in [1, 100000], got {max_passes!r}")
+    if quality is not None and quality not in FRAME_QUALITIES:
+        raise ValueError(f"unknown quality {quality!r}; one of {', '.join(FRAME_QUALITIES)}")
     if exposure is not None and not (isinstance(exposure, (int, float)) and 0 < exposure <= 1e6):
         raise ValueError(f"exposure must be a number in (0, 1e6], got {exposure!r}")
     if tonemap is not None and tonemap not in TONE_CURVES:
@@ -271,6 +302,7 @@ def frame_params(*, camera: int | None = None, eye: Sequence[float] | None = Non
     params.update(render_settings)
     params.update({"layer": layer, "format": format, "wait": wait, "quality": quality, "exposure": exposure,
                    "tonemap": tonemap, "aux": aux, "target_error": target_error, "time_budget": time_budget,
+                   "max_passes": max_passes,
                    "region": ",".join(str(int(v)) for v in region) if region is not None else None})
     return {k: v for k, v in params.items() if v is not None}
 
@@ -475,6 +507,71 @@ class Client:
         """``GET /v1/scenes/{id}/frame``; keyword arguments as :func:`frame_params`."""
         return self._frame(f"/v1/scenes/{_seg(scene_id)}/frame", frame_params(**params))
 
+    def frames_progressive(self, scene_id: str, **params) -> Iterator[Frame]:
+        """``GET /v1/scenes/{id}/frame?progressive=1``: yields each refinement
+        as the server sends it, a :class:`Frame` whose ``passes``, ``error``
+        and ``elapsed_seconds`` say how far it came; the last one has
+        ``stopped_by`` set. Keyword arguments as :func:`frame_params`; the
+        passes stop at ``max_passes``, ``target_error`` or ``time_budget``
+        (the server's default 30 s, cut to its --max-progressive-seconds).
+
+        The stream has a connection of its own: closing the generator (or
+        leaving the loop and dropping it) closes that connection, and the
+        server stops the passes within one.
+        """
+        query = frame_params(**params)
+        if query.get("quality") == "converge":
+            raise ValueError("quality='converge' answers one frame; use frame() for it")
+        query["progressive"] = 1
+        url = f"{self.server}/v1/scenes/{_seg(scene_id)}/frame?{build_query(query)}"
+        layer = str(query.get("layer") or "combined")
+        attempt = 0
+        while True:
+            conn, resp = self._open_stream(url)
+            try:
+                if resp.status >= 400:
+                    data = resp.read()
+                    raise error_from_response(resp.status, data, method="GET", url=url,
+                                              retry_after=resp.getheader("retry-after"))
+                break
+            except (QueueFull, NotReady) as e:
+                conn.close()
+                if attempt >= self.retries:
+                    raise
+                attempt += 1
+                delay = e.retry_after if e.retry_after is not None else 0.5 * attempt
+                time.sleep(min(max(delay, 0.05), self.max_retry_wait))
+            except BaseException:
+                conn.close()
+                raise
+        try:
+            stream_headers = {k.lower(): v for k, v in resp.getheaders()}
+            boundary = multipart_boundary(stream_headers.get("content-type", ""))
+            read = resp.read1 if hasattr(resp, "read1") else resp.read
+            try:
+                for headers, body in iter_multipart(lambda: read(65536), boundary):
+                    merged = {**stream_headers, **headers}
+                    yield Frame(body, headers.get("content-type", ""), stream_headers.get("x-photonmap-cache"),
+                                {}, merged, layer)
+            except (socket.timeout, TimeoutError, OSError, http.client.HTTPException) as e:
+                raise ServerUnreachable(f"GET {url}: {e}") from None
+        finally:
+            conn.close()
+
+    def _open_stream(self, url: str):
+        headers = {"User-Agent": f"photonmap_client/{__version__}", "Accept": "multipart/x-mixed-replace, */*"}
+        if self._token is not None:
+            headers["Authorization"] = f"Bearer {self._token}"
+        parts = urllib.parse.urlsplit(url)
+        cls = http.client.HTTPSConnection if self._scheme == "https" else http.client.HTTPConnection
+        conn = cls(self._host, self._port, timeout=self.timeout)
+        try:
+            conn.request("GET", parts.path + "?" + parts.query, headers=headers)
+            return conn, conn.getresponse()
+        except (socket.timeout, TimeoutError, OSError, http.client.HTTPException) as e:
+            conn.close()
+            raise ServerUnreachable(f"GET {url}: {e}") from None
+
     def _frame(self, path: str, query: Mapping[str, object]) -> Frame:
         r = self.request("GET", path, query=query)
         return Frame(r.body, r.headers.get("content-type", ""), r.headers.get("x-photonmap-cache"),
@@ -543,6 +640,83 @@ class Client:
         return [results[i] for i in order]
 
 
+def multipart_boundary(content_type: str) -> str:
+    """The boundary of a ``multipart/...; boundary=B`` Content-Type."""
+    kind, _, rest = content_type.partition(";")
+    if not kind.strip().lower().startswith("multipart/"):
+        raise PhotonmapError(f"expected a multipart stream, got Content-Type {content_type!r}")
+    for param in rest.split(";"):
+        key, _, value = param.strip().partition("=")
+        if key.strip().lower() == "boundary" and value.strip():
+            return value.strip().strip('"')
+    raise PhotonmapError(f"multipart Content-Type without a boundary: {content_type!r}")
+
+
+def iter_multipart(read: Callable[[], bytes], boundary: str) -> Iterator[tuple[dict[str, str], bytes]]:
+    """The parts of a multipart body, as ``(headers, body)`` with lower-case
+    header names, read incrementally: ``read()`` returns the next bytes
+    (``b""`` at the end). A part's length comes from its Content-Length
+    when it has one, else from the next delimiter. Ends at the closing
+    delimiter or when the bytes end."""
+    delim = b"--" + boundary.encode("ascii")
+    buf = bytearray()
+    done = False
+
+    def more() -> bool:
+        nonlocal done
+        if done:
+            return False
+        chunk = read()
+        if not chunk:
+            done = True
+            return False
+        buf.extend(chunk)
+        return True
+
+    while True:
+        # The next delimiter line (anything before it is preamble or the CRLF ending a part).
+        while True:
+            i = buf.find(delim)
+            if i >= 0 and len(buf) >= i + len(delim) + 2:
+                break
+            if not more():
+                return
+        del buf[:i + len(delim)]
+        if buf.startswith(b"--"):
+            return
+        while True:
+            end = buf.find(b"\r\n\r\n")
+            if end >= 0:
+                break
+            if not more():
+                return
+        head = bytes(buf[:end]).decode("latin-1")
+        del buf[:end + 4]
+        headers: dict[str, str] = {}
+        for line in head.split("\r\n"):
+            key, sep, value = line.partition(":")
+            if sep:
+                headers[key.strip().lower()] = value.strip()
+        length = headers.get("content-length")
+        if length is not None and length.isdigit():
+            n = int(length)
+            while len(buf) < n:
+                if not more():
+                    return
+            body = bytes(buf[:n])
+            del buf[:n]
+        else:
+            while True:
+                j = buf.find(b"\r\n" + delim)
+                if j >= 0:
+                    break
+                if not more():
+                    return
+            body = bytes(buf[:j])
+            del buf[:j]
+        yield headers, body
+
+
 def _gltf_needs_packing(data: bytes) -> bool:
     try:
         doc = json.loads(data.decode("utf-8"))
@@ -557,6 +731,7 @@ def _seg(s: str) -> str:
 
 
 __all__ = ["Client", "Frame", "Upload", "Response", "ApiError", "DEFAULT_SERVER", "LAYERS", "QUALITIES",
+           "FRAME_QUALITIES", "iter_multipart", "multipart_boundary",
            "TONE_CURVES",
            "PHOTON_SETTINGS", "RENDER_SETTINGS", "build_query", "frame_params", "lighting_params", "parse_metrics",
            "parse_server_timing", "scene_content_type"]
