@@ -42,10 +42,21 @@ export function frameUrl(stage, format = "png") {
   return `${sceneUrl(state.sceneId)}/frame?${params.toString().replace(/%2C/g, ",")}`;
 }
 
+// The full frame's request: with "refine", the server's progressive stream
+// (pass 1 is that same frame, then passes of fresh photons averaged in).
+function wishUrl(stage) {
+  const url = frameUrl(stage);
+  return stage === "full" && $("refine").checked ? `${url}&progressive=1` : url;
+}
+
 export function requestFrame({ preview = false } = {}) {
   if (!state.sceneId || !state.scene || state.scene.status !== "ready") return;
   const progressive = $("progressive").checked && ($("quality").value !== "" || intInput("spp", 4) > 1);
-  state.pending = { stage: preview && $("preview").checked ? "preview" : progressive ? "quick" : "full" };
+  const stage = preview && $("preview").checked ? "preview" : progressive ? "quick" : "full";
+  state.pending = { stage };
+  // A new view ends the refinements of the old one: aborting the fetch
+  // closes the connection, and the server stops the passes.
+  if (state.stream && wishUrl(stage) !== state.stream.url) state.stream.controller.abort();
   showCamera();
   pump();
 }
@@ -54,7 +65,7 @@ async function pump() {
   if (state.inFlight || !state.pending) return;
   const wish = state.pending;
   state.pending = null;
-  const url = frameUrl(wish.stage);
+  const url = wishUrl(wish.stage);
   if (url === state.lastUrl) {
     if (wish.stage === "quick") { state.pending = state.pending || { stage: "full" }; pump(); }
     return;
@@ -64,6 +75,11 @@ async function pump() {
   const t0 = performance.now();
   const layer = state.layer;
   try {
+    if (url.endsWith("&progressive=1")) {
+      await streamRefinements(url, layer, t0);
+      return;
+    }
+    $("refinement").textContent = "–";
     const response = await api(url);
     const blob = await response.blob();
     const roundTrip = performance.now() - t0;
@@ -91,8 +107,99 @@ async function pump() {
   } finally {
     state.inFlight = false;
     $("busy").hidden = true;
+    // After a stream, pump() runs again here: a wish that aborted it is next.
+    pump();
   }
-  pump();
+}
+
+// Shows each refinement of a progressive stream as it arrives, until the
+// stream ends or requestFrame aborts it for a newer view.
+async function streamRefinements(url, layer, t0) {
+  const controller = new AbortController();
+  state.stream = { controller, url, parts: 0 };
+  try {
+    const response = await api(url, { signal: controller.signal });
+    const boundary = multipartBoundary(response.headers.get("Content-Type") || "");
+    for await (const part of multipartParts(response.body.getReader(), boundary)) {
+      const type = part.headers["content-type"] || "image/png";
+      await showFrame(new Blob([part.body], { type }), layer, response.headers, performance.now() - t0, "full", url);
+      state.stream.parts += 1;
+      showRefinement(part.headers);
+      if (state.stream.parts === 1) {
+        // The first refinement is the full frame itself.
+        state.lastUrl = url;
+        showError(null);
+        setDownloads();
+        $("busy").hidden = true;
+      }
+    }
+  } catch (err) {
+    if (controller.signal.aborted) return; // a newer view: stopped on purpose
+    throw err;
+  } finally {
+    state.stream = null;
+  }
+}
+
+function showRefinement(headers) {
+  const pass = headers["x-photonmap-pass"] || "?";
+  const error = parseFloat(headers["x-photonmap-error"]);
+  const img = $("frame");
+  img.dataset.pass = pass;
+  const stopped = headers["x-photonmap-stopped-by"];
+  $("refinement").textContent = `pass ${pass} · error ${Number.isFinite(error) ? error.toFixed(4) : "?"}` +
+    (stopped ? ` · done (${stopped.replace("_", " ")})` : "");
+}
+
+export function multipartBoundary(contentType) {
+  const m = /boundary="?([^";]+)"?/i.exec(contentType);
+  if (!/^multipart\//i.test(contentType) || !m) throw new Error(`not a multipart stream: ${contentType}`);
+  return m[1];
+}
+
+function indexOf(haystack, needle, from = 0) {
+  outer: for (let i = from; i + needle.length <= haystack.length; i++) {
+    for (let j = 0; j < needle.length; j++) if (haystack[i + j] !== needle[j]) continue outer;
+    return i;
+  }
+  return -1;
+}
+
+// The parts of a multipart body read from a ReadableStream reader, each
+// {headers (lower-case names), body (Uint8Array)}, by each part's
+// Content-Length (which the server always sends).
+export async function* multipartParts(reader, boundary) {
+  const delim = new TextEncoder().encode(`--${boundary}`);
+  const blank = new Uint8Array([13, 10, 13, 10]);
+  let buf = new Uint8Array(0);
+  const more = async () => {
+    const { done, value } = await reader.read();
+    if (done) return false;
+    const joined = new Uint8Array(buf.length + value.length);
+    joined.set(buf);
+    joined.set(value, buf.length);
+    buf = joined;
+    return true;
+  };
+  for (;;) {
+    let i;
+    while ((i = indexOf(buf, delim)) < 0 || buf.length < i + delim.length + 2) if (!(await more())) return;
+    buf = buf.subarray(i + delim.length);
+    if (buf[0] === 45 && buf[1] === 45) return; // "--": the closing delimiter
+    let end;
+    while ((end = indexOf(buf, blank)) < 0) if (!(await more())) return;
+    const headers = {};
+    for (const line of new TextDecoder().decode(buf.subarray(0, end)).split("\r\n")) {
+      const colon = line.indexOf(":");
+      if (colon > 0) headers[line.slice(0, colon).trim().toLowerCase()] = line.slice(colon + 1).trim();
+    }
+    buf = buf.subarray(end + 4);
+    const n = parseInt(headers["content-length"], 10);
+    if (!Number.isFinite(n)) throw new Error("a refinement without Content-Length");
+    while (buf.length < n) if (!(await more())) return;
+    yield { headers, body: buf.slice(0, n) };
+    buf = buf.subarray(n);
+  }
 }
 
 function showFrame(blob, layer, headers, roundTrip, stage, frameUrl) {

@@ -14,6 +14,7 @@ export const state = {
   seq: 0,
   objectUrl: null,
   fullFrameTimer: null,
+  stream: null,         // {controller, url, parts} of the progressive stream being shown
 };
 
 export const $ = (id) => document.getElementById(id);

@@ -25,6 +25,7 @@ from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
 from selenium.webdriver.common.actions.wheel_input import ScrollOrigin  # noqa: E402
 from selenium.webdriver.chrome.service import Service as ChromeService  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.common.keys import Keys  # noqa: E402
 from selenium.webdriver.support.ui import Select, WebDriverWait  # noqa: E402
 
 WEB_DIR = REPO / "clients" / "web"
@@ -406,3 +407,41 @@ def test_light_switches_and_quality_preset_shape_upload_and_frames(browser, web_
     assert severe_console_errors(browser) == []
     Select(browser.find_element(By.ID, "quality")).select_by_value("")
     assert browser.find_element(By.ID, "spp").is_enabled()
+
+
+def _metric(web_server: str, name: str) -> float:
+    import urllib.request
+    with urllib.request.urlopen(web_server + "/metrics", timeout=30) as r:
+        for line in r.read().decode().splitlines():
+            if line.startswith(name + " "):
+                return float(line.split()[1])
+    return 0.0
+
+
+def test_refine_streams_progressive_passes_until_the_view_changes(browser, web_server):
+    img = browser.find_element(By.ID, "frame")
+    refine = browser.find_element(By.ID, "refine")
+    assert not refine.is_selected()  # off by default: one frame per view
+    refine.click()
+    # The full frame now comes as the server's progressive stream: pass 1 is
+    # that frame, then refinements replace it on screen.
+    wait(browser, lambda d: int(img.get_attribute("data-pass") or 0) >= 2, 2 * FRAME_TIMEOUT, "a second refinement")
+    assert "progressive=1" in frame_url(browser)
+    assert browser.find_element(By.ID, "refinement").text.startswith("pass ")
+    assert natural_width(browser) == 64
+    streaming = browser.execute_script("return !!window.photonmapViewer.state.stream")
+    before = _metric(web_server, "photonmap_progressive_abandoned_total")
+    old_url = img.get_attribute("data-url")
+    # Orbiting aborts the fetch: the server sees the connection closed and
+    # stops the passes; the new view streams its own refinements.
+    browser.find_element(By.ID, "viewport").send_keys(Keys.ARROW_LEFT)
+    if streaming:
+        wait(browser, lambda d: _metric(web_server, "photonmap_progressive_abandoned_total") >= before + 1, 30,
+             "the server to see the stream closed")
+    wait(browser, lambda d: img.get_attribute("data-url") != old_url and
+         "progressive=1" in (img.get_attribute("data-url") or ""), 2 * FRAME_TIMEOUT, "the new view's refinements")
+    refine.click()  # off again: a plain full frame
+    wait(browser, lambda d: "progressive=1" not in frame_url(d), 2 * FRAME_TIMEOUT, "a plain frame")
+    assert browser.execute_script("return window.photonmapViewer.state.stream") is None
+    assert browser.find_element(By.ID, "refinement").text == "–"
+    assert severe_console_errors(browser) == []
