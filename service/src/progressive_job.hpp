@@ -31,7 +31,7 @@ struct ProgressivePart {
     std::string layers;
     int pass = 0;                // passes averaged in this image
     pm::ErrorEstimate error;     // of this image (the running mean)
-    double elapsed = 0.0;        // seconds since the request was queued
+    double elapsed = 0.0;        // seconds since the frame was queued
     double pass_seconds = 0.0;   // the last pass alone
     bool last = false;           // no part follows
     // With `last`: max_passes, target_error, time_budget, or quota (the

@@ -2,6 +2,8 @@
 // QueryError naming the bad parameter, and nothing else thrown.
 #include "query_params.hpp"
 
+#include <photonmap/quality.hpp>
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -118,6 +120,42 @@ TEST(QueryParams, RandomInputOnlyEverThrowsQueryError) {
 }
 
 } // namespace
+
+TEST(QueryParams, ProgressiveAndConvergeBoundTheirPasses) {
+    const pmd::FrameQuery plain = pmd::parse_frame_query({}, {});
+    EXPECT_FALSE(plain.progressive);
+    EXPECT_FALSE(plain.converge);
+    EXPECT_EQ(plain.time_budget, 0.0);
+
+    pmd::Limits limits;
+    limits.max_progressive_seconds = 100.0;
+    const pmd::FrameQuery p = pmd::parse_frame_query({{"progressive", "1"}, {"max_passes", "5"}}, limits);
+    EXPECT_TRUE(p.progressive);
+    EXPECT_EQ(p.max_passes, 5);
+    EXPECT_EQ(p.time_budget, pmd::kDefaultProgressiveSeconds); // a default budget bounds every stream
+    const pmd::FrameQuery cut = pmd::parse_frame_query({{"progressive", "true"}, {"time_budget", "1000"}}, limits);
+    EXPECT_EQ(cut.time_budget, 100.0);
+
+    // converge: the default preset's settings, refined.
+    const pmd::FrameQuery c = pmd::parse_frame_query({{"quality", "converge"}}, {});
+    pm::PhotonSettings photons;
+    pm::RenderSettings preset;
+    pm::apply_quality("default", photons, preset);
+    EXPECT_TRUE(c.converge);
+    EXPECT_FALSE(c.progressive);
+    EXPECT_EQ(c.render.spp, preset.spp);
+    EXPECT_EQ(c.render.gather_rays, preset.gather_rays);
+
+    EXPECT_EQ(bad_parameter({{"progressive", "yes please"}}), "progressive");
+    EXPECT_EQ(bad_parameter({{"progressive", "1"}, {"max_passes", "0"}}), "max_passes");
+    EXPECT_EQ(bad_parameter({{"max_passes", "4"}}), "max_passes"); // only with passes to bound
+    EXPECT_EQ(bad_parameter({{"quality", "converged"}}), "quality");
+    // Uploads have no passes: converge is not a photon preset.
+    EXPECT_EQ(bad_parameter({{"quality", "converge"}}, false), "quality");
+    // A path's frames take neither.
+    EXPECT_THROW(pmd::parse_frame_query({{"progressive", "1"}}, {}, false), QueryError);
+    EXPECT_THROW(pmd::parse_frame_query({{"quality", "converge"}}, {}, false), QueryError);
+}
 
 TEST(QueryParams, RegionIsATileOfTheFrame) {
     const pmd::FrameQuery q = pmd::parse_frame_query({{"width", "64"}, {"height", "32"}, {"region", "16,8,48,32"}}, {});

@@ -204,6 +204,7 @@ PreparedFrame prepare_frame(ServiceContext& ctx, const StoredScene& stored, cons
     job.target_error = query.target_error;
     job.time_budget = query.time_budget;
     job.predicted_seconds = p.predicted_s;
+    job.enqueued = std::chrono::steady_clock::now(); // queue time starts after the build wait
     return p;
 }
 
@@ -403,7 +404,18 @@ Waited wait_part(ProgressiveJob& job, std::chrono::steady_clock::time_point dead
 // unrun (shutdown), the passes stop.
 struct QueueHold {
     std::shared_ptr<ProgressiveJob> job;
-    ~QueueHold() { job->dropped(); }
+    ~QueueHold() {
+        if (job) job->dropped();
+    }
+};
+
+// The stream's hold on it: when the body is never written (HEAD) or its
+// writer is done, the passes end with it.
+struct StreamHold {
+    std::shared_ptr<ProgressiveJob> job;
+    ~StreamHold() {
+        if (job) job->abandon();
+    }
 };
 
 // progressive=1 (a multipart/x-mixed-replace stream of refinements) and
@@ -440,7 +452,8 @@ HttpResponse serve_progressive(ServiceContext& ctx, const StoredScene& stored, c
     queued.tenant = tenant;
     queued.cost = prepared.predicted_s;
     queued.remaining = std::max(prepared.predicted_s, job->time_budget);
-    auto hold = std::make_shared<QueueHold>(QueueHold{job});
+    auto hold = std::make_shared<QueueHold>();
+    hold->job = job;
     queued.slice = [hold] { return hold->job->slice(); };
     submit_job(ctx, std::move(queued));
     hold.reset();
@@ -497,7 +510,10 @@ HttpResponse serve_progressive(ServiceContext& ctx, const StoredScene& stored, c
     // that started just before it ended (or a long wait for the queue).
     const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>(job->time_budget)) + timeout;
-    r.stream = [&ctx, job, boundary, deadline, first_part = std::move(*w.part)](StreamWriter& out) {
+    auto held = std::make_shared<StreamHold>();
+    held->job = job;
+    r.stream = [&ctx, held, boundary, deadline, first_part = std::move(*w.part)](StreamWriter& out) {
+        ProgressiveJob* job = held->job.get();
         bool ok = out.write(multipart_part(boundary, first_part));
         bool last = first_part.last;
         while (ok && !last) {

@@ -119,7 +119,8 @@ class Frame:
 
     @property
     def elapsed_seconds(self) -> float | None:
-        """Seconds from the request's arrival to this refinement (X-Photonmap-Elapsed-Seconds)."""
+        """Seconds from the frame being queued (after any wait for its build)
+        to this refinement (X-Photonmap-Elapsed-Seconds)."""
         return self._header_float("x-photonmap-elapsed-seconds")
 
     @property
