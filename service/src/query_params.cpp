@@ -61,18 +61,19 @@ bool apply_preset(const QueryParams& query, pm::PhotonSettings& photons, pm::Ren
     bool converge = false;
     for (const auto& [key, value] : query) {
         if (key != "quality") continue;
-        if (converge_allowed && value == "converge") {
+        if (pm::is_progressive_quality(value)) {
+            // An upload builds one set of maps: its passes belong to frames.
+            if (!converge_allowed)
+                throw QueryError(key, "quality: '" + value + "' refines frames pass by pass; an upload's maps take "
+                                      "preview, default or final");
             converge = true;
-            pm::apply_quality("default", photons, render);
+            pm::apply_quality(value, photons, render);
             continue;
         }
         try {
             pm::apply_quality(value, photons, render);
         } catch (const pm::SettingsError& e) {
-            if (!converge_allowed) throw QueryError(key, e.what());
-            std::string names;
-            for (const std::string& n : pm::quality_names()) names += n + ", ";
-            throw QueryError(key, "quality: '" + value + "' is not one of " + names + "converge");
+            throw QueryError(key, e.what());
         }
     }
     return converge;
