@@ -184,7 +184,7 @@ int main(int argc, char** argv) try {
                          {"ratio", ref > 0.0 ? mean / ref : 0.0},
                          {"standard_error", se}});
     }
-    const double e = pm::rmse(img, reference);
+    const double e = pm::rmse(img, reference), held = held_rmse(img);
     const nlohmann::json out = {{"scene", std::filesystem::path(o.scene).stem().string()},
                                 {"quality", o.quality},
                                 {"width", rs.width},
@@ -195,8 +195,8 @@ int main(int argc, char** argv) try {
                                 {"stopped_by", pm::to_string(f.stopped_by)},
                                 {"rmse", e},
                                 {"rmse_net", net_of(e, residual)},
-                                {"held_rmse", held_rmse(img)},
-                                {"held_rmse_net", net_of(held_rmse(img), residual)},
+                                {"held_rmse", held},
+                                {"held_rmse_net", net_of(held, residual)},
                                 {"curve", passes},
                                 {"regions", table}};
     if (!o.json.empty()) {

@@ -20,10 +20,6 @@ struct BuildOptions {
     ProgressCallback progress;
     const CancelToken* cancel = nullptr;
     ThreadSettings threads;
-    // Allocate the world-space record caches (and trace the caustic records'
-    // sites). Off for maps that are only read without them
-    // (RenderOptions::record_caches = false), e.g. progressive passes.
-    bool record_caches = true;
     // Gather records at every n-th global photon (0: the default, 16). Their
     // blend blurs over some 9 records' spacing; progressive passes shrink it
     // with the photon radius so that the blur goes as the radius does.

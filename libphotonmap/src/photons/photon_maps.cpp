@@ -174,7 +174,6 @@ std::shared_ptr<const PhotonMaps> PhotonMaps::build(const Scene& scene, const Ph
         if (st.caustic_built && settings.caustic_photons > 0)
             data->caustic = detail::build_map(sd, detail::PhotonPass::caustic, settings.caustic_photons, settings,
                                               bsdf_options, options, st);
-        if (!options.record_caches) return;
         auto t0 = Clock::now();
         std::vector<detail::RecordSite> caustic_sites;
         if (data->has_caustic() && options.caustic_records) {

@@ -5,6 +5,7 @@
 
 #include "../photons/map_caches.hpp"
 #include "../sampling/rng.hpp"
+#include "neighbour_edge.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -120,8 +121,7 @@ private:
 };
 
 // The adaptive pass's choice for every later pass, from the first pass's
-// image: a pixel whose 3x3 neighbourhood differs from it by more than the
-// adaptive target (render()'s own rule on its first samples). Taken from an
+// image by render()'s own edge rule on its first samples. Taken from an
 // image the later passes do not sample, it leaves their pixel means unbiased.
 std::shared_ptr<const std::vector<std::uint8_t>> refine_mask(const Frame& first, const RenderSettings& settings) {
     if (settings.max_spp <= settings.spp) return nullptr;
@@ -131,20 +131,12 @@ std::shared_ptr<const std::vector<std::uint8_t>> refine_mask(const Frame& first,
         const std::size_t o = (std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3;
         return (img.rgb[o] + img.rgb[o + 1] + img.rgb[o + 2]) * (1.0f / 3.0f);
     };
-    const float limit = 4.0f * float(settings.adaptive_error);
+    const float target = float(settings.adaptive_error);
     auto mask = std::make_shared<std::vector<std::uint8_t>>(std::size_t(w) * std::size_t(h), 0);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const float m = mean_at(x, y);
-            bool flag = false;
-            for (int dy = -1; dy <= 1 && !flag; ++dy)
-                for (int dx = -1; dx <= 1 && !flag; ++dx) {
-                    const int nx = x + dx, ny = y + dy;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                    flag = std::abs(mean_at(nx, ny) - m) > limit;
-                }
-            (*mask)[std::size_t(y) * std::size_t(w) + std::size_t(x)] = flag ? 1 : 0;
-        }
+        for (int x = 0; x < w; ++x)
+            (*mask)[std::size_t(y) * std::size_t(w) + std::size_t(x)] =
+                detail::differs_from_neighbours(x, y, w, h, target, mean_at) ? 1 : 0;
     return mask;
 }
 
@@ -188,7 +180,6 @@ PassInputs pass_inputs(const PassPlan& plan, const PhotonMaps& first_maps, const
     in.options.error_estimate = plan.pass == 2;
     in.build.cancel = o.render.cancel;
     in.build.threads = o.render.threads;
-    in.build.record_caches = true;
     in.build.caustic_records = false;
     in.build.gather_record_rays = std::max(1, detail::kGatherRecordRays / 4);
     const double records_per_disc = double(detail::kGatherRecordStride) * plan.radius_scale * plan.radius_scale;

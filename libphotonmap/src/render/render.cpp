@@ -5,6 +5,7 @@
 #include "integrator.hpp"
 #include "error_estimate.hpp"
 #include "lookup_memo.hpp"
+#include "neighbour_edge.hpp"
 #include "../sampling/warps.hpp"
 #include "../core/progress_reporter.hpp"
 #include "../core/thread_arena.hpp"
@@ -237,13 +238,11 @@ Frame render(const Scene& scene, const PhotonMaps& maps, const Camera& camera, c
     auto refine_pixel = [&](int x, int y) {
         const std::size_t i = grown_index(x, y);
         const bool given = options.refine_mask != nullptr;
-        bool refine = given ? (*options.refine_mask)[out_pixel(x, y)] != 0 : pass1_error[i] > target;
-        for (int dy = -1; dy <= 1 && !refine && !given; ++dy)
-            for (int dx = -1; dx <= 1 && !refine; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                refine = std::abs(pass1_mean[grown_index(nx, ny)] - pass1_mean[i]) > 4.0f * target;
-            }
+        const bool refine =
+            given ? (*options.refine_mask)[out_pixel(x, y)] != 0
+                  : pass1_error[i] > target || detail::differs_from_neighbours(x, y, w, h, target, [&](int nx, int ny) {
+                        return pass1_mean[grown_index(nx, ny)];
+                    });
         if (!refine) return;
         PixelSum ps;
         resume_pixel(x, y, ps);
