@@ -60,9 +60,11 @@ add_library(photonmap SHARED
   src/photons/record_cache.cpp
   src/render/aux_layers.cpp
   src/render/environment_direct.cpp
+  src/render/frame_sampler.cpp
   src/render/integrator.cpp
   src/render/integrator_cache.cpp
   src/render/lookup_memo.cpp
+  src/render/noise_probes.cpp
   src/render/photon_map_error.cpp
   src/render/render.cpp
   src/render/progressive.cpp
