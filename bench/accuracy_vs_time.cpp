@@ -6,11 +6,11 @@
 //                    [--out results.csv] [--append] [--sweeps a,b] [--configs a,b] [--threads N]
 // --smoke = --grid smoke --width 128 --seeds 2, and exits non-zero unless the
 // error falls as photons grow.
+#include "bench_args.hpp"
 #include "bench_grid.hpp"
+#include "process_stats.hpp"
 
 #include <photonmap/photonmap.hpp>
-
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -32,25 +32,21 @@ struct Options {
 
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw pm::SettingsError(a + ": needs a value");
-            return argv[++i];
-        };
-        if (a == "--scene") o.scene = next();
-        else if (a == "--reference") o.reference = next();
-        else if (a == "--regions") o.regions = next();
-        else if (a == "--out") o.out = next();
-        else if (a == "--grid") o.grid = next();
-        else if (a == "--seeds") o.seeds = std::stoi(next());
-        else if (a == "--width") o.width = std::stoi(next());
-        else if (a == "--threads") o.threads = std::stoi(next());
-        else if (a == "--smoke") o.smoke = true;
-        else if (a == "--sweeps") o.sweeps = "," + next() + ",";
-        else if (a == "--configs") o.configs = "," + next() + ",";
-        else if (a == "--append") o.append = true;
-        else throw pm::SettingsError("unknown option " + a);
+    pm::bench::ArgList args(argc, argv);
+    while (args.next()) {
+        if (args.is("--scene")) o.scene = args.value();
+        else if (args.is("--reference")) o.reference = args.value();
+        else if (args.is("--regions")) o.regions = args.value();
+        else if (args.is("--out")) o.out = args.value();
+        else if (args.is("--grid")) o.grid = args.value();
+        else if (args.is("--seeds")) o.seeds = args.int_value();
+        else if (args.is("--width")) o.width = args.int_value();
+        else if (args.is("--threads")) o.threads = args.int_value();
+        else if (args.is("--smoke")) o.smoke = true;
+        else if (args.is("--sweeps")) o.sweeps = "," + args.value() + ",";
+        else if (args.is("--configs")) o.configs = "," + args.value() + ",";
+        else if (args.is("--append")) o.append = true;
+        else args.unknown();
     }
     if (o.smoke) {
         o.grid = "smoke";
@@ -59,14 +55,6 @@ Options parse(int argc, char** argv) {
     }
     if (o.scene.empty()) throw pm::SettingsError("--scene is required");
     return o;
-}
-
-// Process CPU seconds (all threads): robust to other processes sharing the
-// machine, unlike wall time. On a quiet machine wall ~ cpu / threads.
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double phase(const pm::PhaseTimings& t, const std::string& name) {
@@ -122,13 +110,13 @@ int main(int argc, char** argv) try {
             c.render.width = c.render.height = opt.width;
 
             t0 = Clock::now();
-            const double c0 = cpu_seconds();
+            const double c0 = pm::bench::cpu_seconds();
             const auto maps = pm::PhotonMaps::build(*scene, c.photons, build_opts);
             const double t_build = std::chrono::duration<double>(Clock::now() - t0).count();
-            const double c1 = cpu_seconds();
+            const double c1 = pm::bench::cpu_seconds();
             // A cached re-render costs exactly the render: the maps are reused as they are.
             const pm::Frame f = pm::render(*scene, *maps, scene->camera(0), c.render, render_opts);
-            const double c2 = cpu_seconds();
+            const double c2 = pm::bench::cpu_seconds();
             const double t_render = phase(f.timings, "render total");
             const auto& ms = maps->stats();
 

@@ -15,6 +15,9 @@
 //          seed (sampling noise) and maps of a second photon seed (the maps'
 //          share): what the estimate's two parts should each come to
 // Every run records the model's prediction next to what was measured.
+#include "bench_args.hpp"
+#include "process_stats.hpp"
+
 #include <photonmap/photonmap.hpp>
 
 #include <nlohmann/json.hpp>
@@ -73,12 +76,6 @@ private:
     std::atomic<bool> m_stop{false};
     std::thread m_thread;
 };
-
-double load_average() {
-    double l = 0.0;
-    std::ifstream("/proc/loadavg") >> l;
-    return l;
-}
 
 struct SceneArg {
     std::string path;
@@ -164,7 +161,7 @@ json build_run(const pm::Scene& scene, const pm::PhotonSettings& ps) {
               {"map_bytes", predicted.map_bytes},
               {"global_stored", predicted.global_stored},
               {"caustic_stored", predicted.caustic_stored}}},
-            {"load", load_average()}};
+            {"load", pm::bench::load_average()}};
 }
 
 // Mean over pixels and channels of each present layer's squared value.
@@ -198,24 +195,22 @@ int main(int argc, char** argv) {
     double caustic_ratio = 10.0;
     bool decompose = false, smoke = false;
     std::string out;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-            return argv[++i];
-        };
-        if (a == "--scene") scenes.push_back(parse_scene(next()));
-        else if (a == "--builds") builds = parse_list(next());
-        else if (a == "--sizes") sizes = parse_list(next());
-        else if (a == "--qualities") qualities = parse_names(next());
-        else if (a == "--caustic-ratio") caustic_ratio = std::stod(next());
-        else if (a == "--decompose") decompose = true;
-        else if (a == "--smoke") smoke = true;
-        else if (a == "--json") out = next();
-        else {
-            std::cerr << "cost_grid: unknown argument " << a << "\n";
-            return 64;
+    try {
+        pm::bench::ArgList args(argc, argv);
+        while (args.next()) {
+            if (args.is("--scene")) scenes.push_back(parse_scene(args.value()));
+            else if (args.is("--builds")) builds = parse_list(args.value());
+            else if (args.is("--sizes")) sizes = parse_list(args.value());
+            else if (args.is("--qualities")) qualities = parse_names(args.value());
+            else if (args.is("--caustic-ratio")) caustic_ratio = args.double_value();
+            else if (args.is("--decompose")) decompose = true;
+            else if (args.is("--smoke")) smoke = true;
+            else if (args.is("--json")) out = args.value();
+            else args.unknown();
         }
+    } catch (const std::exception& e) {
+        std::cerr << "cost_grid: " << e.what() << "\n";
+        return 64;
     }
     if (scenes.empty()) {
         std::cerr << "usage: cost_grid --scene S.gltf[=REF.exr:RESIDUAL] ... [--builds N,...] [--sizes W,...]\n"
@@ -229,7 +224,7 @@ int main(int argc, char** argv) {
     }
     json doc = {{"bench", "cost_grid"},
                 {"hardware_threads", std::thread::hardware_concurrency()},
-                {"load_start", load_average()},
+                {"load_start", pm::bench::load_average()},
                 {"builds", json::array()},
                 {"frames", json::array()}};
     for (const SceneArg& sa : scenes) {
@@ -282,7 +277,7 @@ int main(int argc, char** argv) {
                             {"cold_seconds", predicted.cold_seconds},
                             {"samples_per_pixel", predicted.samples_per_pixel},
                             {"rmse", predicted.rmse}}},
-                          {"load", load_average()}};
+                          {"load", pm::bench::load_average()}};
                 if (reference && reference->width == rs.width && reference->height == rs.height) {
                     const double raw = pm::rmse(cached.layer(pm::Layer::combined), *reference);
                     r["rmse_raw"] = raw;
@@ -316,7 +311,7 @@ int main(int argc, char** argv) {
             }
         }
     }
-    doc["load_end"] = load_average();
+    doc["load_end"] = pm::bench::load_average();
     if (!out.empty()) std::ofstream(out) << doc.dump(1) << "\n";
     else std::cout << doc.dump(1) << "\n";
     return 0;

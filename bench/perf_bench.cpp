@@ -25,6 +25,9 @@
 #include "../libphotonmap/src/scene/make_surface.hpp"
 #include "../libphotonmap/src/sampling/rng.hpp"
 
+#include "bench_args.hpp"
+#include "process_stats.hpp"
+
 #include <photonmap/photonmap.hpp>
 
 #include <embree3/rtcore.h>
@@ -33,8 +36,6 @@
 #include <flann/util/matrix.h>
 #include <flann/util/result_set.h>
 #include <glm/geometric.hpp>
-
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -54,12 +55,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double cpu_seconds() {
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    return double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-}
-
 struct Timed {
     double wall = 0.0, cpu = 0.0;
 };
@@ -67,9 +62,9 @@ struct Timed {
 template <class F>
 Timed timed(F&& f) {
     const auto t0 = Clock::now();
-    const double c0 = cpu_seconds();
+    const double c0 = pm::bench::cpu_seconds();
     f();
-    return {std::chrono::duration<double>(Clock::now() - t0).count(), cpu_seconds() - c0};
+    return {std::chrono::duration<double>(Clock::now() - t0).count(), pm::bench::cpu_seconds() - c0};
 }
 
 std::string uptime() {
@@ -324,23 +319,19 @@ struct Options {
 // nullopt after printing why: the caller exits 2.
 std::optional<Options> parse_args(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-            return argv[++i];
-        };
-        if (a == "--scene") o.scene_path = next();
-        else if (a == "--reference") o.ref_path = next();
-        else if (a == "--json") o.json_path = next();
-        else if (a == "--quality") o.quality = next();
-        else if (a == "--size") o.size = std::stoi(next());
-        else if (a == "--orbit") o.orbit_frames = std::max(2, std::stoi(next()));
-        else if (a == "--spp") o.spp = std::stoi(next());               // override the preset (tuning)
-        else if (a == "--area-samples") o.area_samples = std::stoi(next());
-        else if (a == "--max-spp") o.max_spp = std::stoi(next());
-        else if (a == "--adaptive-error") o.adaptive_error = std::stod(next());
-        else if (a == "--quick") o.quick = true;
+    pm::bench::ArgList args(argc, argv);
+    while (args.next()) {
+        if (args.is("--scene")) o.scene_path = args.value();
+        else if (args.is("--reference")) o.ref_path = args.value();
+        else if (args.is("--json")) o.json_path = args.value();
+        else if (args.is("--quality")) o.quality = args.value();
+        else if (args.is("--size")) o.size = args.int_value();
+        else if (args.is("--orbit")) o.orbit_frames = std::max(2, args.int_value());
+        else if (args.is("--spp")) o.spp = args.int_value(); // override the preset (tuning)
+        else if (args.is("--area-samples")) o.area_samples = args.int_value();
+        else if (args.is("--max-spp")) o.max_spp = args.int_value();
+        else if (args.is("--adaptive-error")) o.adaptive_error = args.double_value();
+        else if (args.is("--quick")) o.quick = true;
         else {
             std::cerr << "usage: perf_bench --scene S.gltf [--reference R.exr] [--size N] [--quality Q] "
                          "[--orbit N] [--json out.json]\n";
@@ -520,7 +511,12 @@ void report_memory(const pm::PhotonMaps& maps, Report& rep) {
 } // namespace
 
 int main(int argc, char** argv) {
-    const std::optional<Options> o = parse_args(argc, argv);
+    std::optional<Options> o;
+    try {
+        o = parse_args(argc, argv);
+    } catch (const pm::SettingsError& e) {
+        std::cerr << "perf_bench: " << e.what() << "\n";
+    }
     if (!o) return 2;
     try {
         Report rep;

@@ -8,11 +8,12 @@
 //                     [--time-budget 300] [--max-passes N] [--threads N] [--json out.json]
 //                     [--held a,b,c]  (also the RMSE over these regions only: the ones a
 //                                      reference vouches for, e.g. cornell-plastic's)
+#include "bench_args.hpp"
+#include "process_stats.hpp"
+
 #include <photonmap/photonmap.hpp>
 
 #include <nlohmann/json.hpp>
-
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -33,45 +34,24 @@ struct Options {
 
 Options parse(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw pm::SettingsError(a + ": needs a value");
-            return argv[++i];
-        };
-        if (a == "--scene") o.scene = next();
-        else if (a == "--reference") o.reference = next();
-        else if (a == "--regions") o.regions = next();
-        else if (a == "--json") o.json = next();
-        else if (a == "--quality") o.quality = next();
-        else if (a == "--held") o.held = "," + next() + ",";
-        else if (a == "--residual") o.residual = std::stod(next());
-        else if (a == "--time-budget") o.time_budget = std::stod(next());
-        else if (a == "--max-passes") o.max_passes = std::stoi(next());
-        else if (a == "--width") o.width = std::stoi(next());
-        else if (a == "--threads") o.threads = std::stoi(next());
-        else throw pm::SettingsError("unknown option " + a);
+    pm::bench::ArgList args(argc, argv);
+    while (args.next()) {
+        if (args.is("--scene")) o.scene = args.value();
+        else if (args.is("--reference")) o.reference = args.value();
+        else if (args.is("--regions")) o.regions = args.value();
+        else if (args.is("--json")) o.json = args.value();
+        else if (args.is("--quality")) o.quality = args.value();
+        else if (args.is("--held")) o.held = "," + args.value() + ",";
+        else if (args.is("--residual")) o.residual = args.double_value();
+        else if (args.is("--time-budget")) o.time_budget = args.double_value();
+        else if (args.is("--max-passes")) o.max_passes = args.int_value();
+        else if (args.is("--width")) o.width = args.int_value();
+        else if (args.is("--threads")) o.threads = args.int_value();
+        else args.unknown();
     }
     if (o.scene.empty() || o.reference.empty()) throw pm::SettingsError("--scene and --reference are required");
     if (o.time_budget <= 0.0 && o.max_passes <= 0) o.max_passes = 16;
     return o;
-}
-
-// CPU seconds of this process: with its wall time, what the machine's other
-// work took from it.
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double load1() {
-    double l = 0.0;
-    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
-        if (std::fscanf(f, "%lf", &l) != 1) l = 0.0;
-        std::fclose(f);
-    }
-    return l;
 }
 
 double net_of(double rmse, double residual) { return std::sqrt(std::max(0.0, rmse * rmse - residual * residual)); }
@@ -148,8 +128,8 @@ int main(int argc, char** argv) try {
         passes.push_back({{"pass", f.passes},
                           {"elapsed_s", r.elapsed + build_seconds},
                           {"pass_s", r.pass_seconds},
-                          {"cpu_s", cpu_seconds()},
-                          {"load1", load1()},
+                          {"cpu_s", pm::bench::cpu_seconds()},
+                          {"load1", pm::bench::load_average()},
                           {"radius_scale", r.plan.radius_scale},
                           {"rmse", e},
                           {"rmse_net", net_of(e, residual)},
