@@ -6,9 +6,8 @@ that venv's python). --runs runs of --spp each (seeds 1..runs), rendered one
 after the other by cycles_render.py and kept in --work (resumable: a run
 already there is reused; --runs can grow later). Half A = odd seeds, half B =
 even seeds; reference.exr is the mean of all runs (+ reference.png, sRGB,
-clamped) and the residual noise of that mean is measured from the halves,
-as scripts/mitsuba_reference.py does:
-RMSE(mean) = RMSE(A - B) sqrt((1 / (n_A + n_B)) / (1 / n_A + 1 / n_B)).
+clamped) and the residual noise of that mean is measured from the halves
+(scripts/reference_halves.py).
 Writes reference.json with every run's wall and CPU seconds and load.
 
   PY=${TMPDIR:-/tmp}/cycles-venv/bin/python
@@ -25,6 +24,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from reference_halves import combine_runs, srgb8  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_PEER = ROOT.parent / "shared" / "peers" / "cycles"
@@ -47,14 +49,8 @@ def write_exr(path, img):
 
 def write_png(path, img):
     sys.path.insert(0, str(DEFAULT_PEER))
-    x = np.clip(img, 0.0, 1.0)
-    x = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
     from cycles_compare import write_png as peer_write_png
-    peer_write_png(str(path), (x * 255 + 0.5).astype(np.uint8))
-
-
-def rmse(a, b):
-    return float(np.sqrt(np.mean((a - b) ** 2)))
+    peer_write_png(str(path), srgb8(img))
 
 
 def render_run(a, seed, work):
@@ -95,11 +91,7 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     out.mkdir(parents=True, exist_ok=True)
     runs = [render_run(a, s, work) for s in range(1, a.runs + 1)]
-    n_a, n_b = len(runs[0::2]), len(runs[1::2])
-    ia = sum(img for img, _ in runs[0::2]) / n_a
-    ib = sum(img for img, _ in runs[1::2]) / n_b
-    ref = (n_a * ia + n_b * ib) / (n_a + n_b)
-    noise_factor = ((1 / (n_a + n_b)) / (1 / n_a + 1 / n_b)) ** 0.5
+    ref, halves = combine_runs([img for img, _ in runs])
     write_exr(out / "reference.exr", ref)
     write_png(out / "reference.png", ref)
     from importlib.metadata import version
@@ -107,9 +99,7 @@ def main():
                            "with NEE + MIS, 64 bounces, via shared/peers/cycles/cycles_render.py",
                "spp_total": a.runs * a.spp, "width": a.width, "seeds": list(range(1, a.runs + 1)),
                "render_wall_s": [m["render_wall_s"] for _, m in runs], "cpu_s": [m["cpu_s"] for _, m in runs],
-               "load1": [m["load1"] for _, m in runs], "runs_per_half": [n_a, n_b],
-               "rmse_between_halves": rmse(ia, ib), "residual_rmse": rmse(ia, ib) * noise_factor,
-               "mean_rgb": [float(x) for x in ref.mean(axis=(0, 1))]}
+               "load1": [m["load1"] for _, m in runs]} | halves
     (out / "reference.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(json.dumps(summary, indent=1))
 

@@ -15,11 +15,10 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from make_spot_glossy import Doc, lambert, quad, sphere  # noqa: E402
+import cornell_box  # noqa: E402
+from cornell_box import GREEN, RED, WHITE  # noqa: E402
+from gltf_writer import Doc, lambert, sphere  # noqa: E402
 
-WHITE = [0.885809, 0.698859, 0.666422]
-RED = [0.570068, 0.0430135, 0.0443706]
-GREEN = [0.105421, 0.37798, 0.076425]
 
 
 def plastic(name, color):
@@ -29,37 +28,23 @@ def plastic(name, color):
 
 
 def main(out):
-    d = Doc()
+    d = Doc("scripts/make_cornell_plastic.py")
     d.g["extensionsUsed"] = ["KHR_lights_punctual", "KHR_materials_specular", "KHR_materials_emissive_strength"]
-    d.g["asset"]["generator"] = "photonmap scripts/make_cornell_plastic.py"
     d.g["asset"]["extras"]["name"] = "cornell-plastic"
     white = d.material(plastic("white plastic", WHITE))
     red = d.material(plastic("red plastic", RED))
     green = d.material(plastic("green plastic", GREEN))
-    light = d.material({"name": "light", "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1],
-                                                                  "metallicFactor": 0.0, "roughnessFactor": 1.0},
-                        "emissiveFactor": [1.0, 0.7607168107902321, 0.36730135421765375], "doubleSided": False,
-                        "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 18.387},
-                                       "KHR_materials_specular": {"specularFactor": 0.0}}})
+    light = d.material(cornell_box.LIGHT)
     copper = d.material({"name": "rough copper", "pbrMetallicRoughness": {
         "baseColorFactor": [0.955, 0.638, 0.538, 1.0], "metallicFactor": 1.0, "roughnessFactor": 0.25}})
     matte = d.material({**lambert([0.8, 0.8, 0.8]), "name": "matte white"})
-    # Inward-facing box, open at z = +1 (CCW seen from inside).
-    quad(d, "floor", [-1, -1, 1], [1, -1, 1], [1, -1, -1], [-1, -1, -1], white)
-    quad(d, "ceiling", [-1, 1, -1], [1, 1, -1], [1, 1, 1], [-1, 1, 1], white)
-    quad(d, "back", [-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1], white)
-    quad(d, "left", [-1, -1, 1], [-1, -1, -1], [-1, 1, -1], [-1, 1, 1], red)
-    quad(d, "right", [1, -1, -1], [1, -1, 1], [1, 1, 1], [1, 1, -1], green)
-    # The area light faces down (its front is -Y), 1 cm under the ceiling.
-    y = 0.99
-    quad(d, "light", [-0.25, y, -0.25], [0.25, y, -0.25], [0.25, y, 0.25], [-0.25, y, 0.25], light)
+    cornell_box.walls(d, white, red, green)
+    cornell_box.area_light(d, light)
     sphere(d, "copper_sphere", copper, [-0.42, -0.618, -0.35], 0.38)
     sphere(d, "matte_sphere", matte, [0.42, -0.648, 0.3], 0.35)
     d.light({"name": "bulb", "type": "point", "color": [1.0, 0.95, 0.85], "intensity": 1.2},
             translation=[0.1, 0.55, 0.6])
-    d.g["cameras"].append({"name": "camera", "type": "perspective",
-                           "perspective": {"yfov": 0.6860487863861751, "aspectRatio": 1.0, "znear": 0.01}})
-    d.node({"name": "camera", "camera": 0, "translation": [0.0, 0.0, 3.9]})
+    cornell_box.camera(d)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     d.write(out)
 

@@ -22,11 +22,10 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from make_spot_glossy import Doc, lambert, quad, sphere  # noqa: E402
+import cornell_box  # noqa: E402
+from cornell_box import GREEN, RED, WHITE  # noqa: E402
+from gltf_writer import Doc, lambert, sphere  # noqa: E402
 
-WHITE = [0.885809, 0.698859, 0.666422]
-RED = [0.570068, 0.0430135, 0.0443706]
-GREEN = [0.105421, 0.37798, 0.076425]
 MATTE = [0.8, 0.65, 0.3]
 BALL_CENTRE, BALL_RADIUS = [0.4, -0.598, 0.1], 0.4
 CORE_RADIUS = 0.22
@@ -34,41 +33,27 @@ OPEN_CENTRE = [-0.45, -0.778, -0.3]
 
 
 def main(out):
-    d = Doc()
+    d = Doc("scripts/make_cornell_submerged.py")
     d.g["extensionsUsed"] = ["KHR_materials_specular", "KHR_materials_emissive_strength",
                              "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"]
     del d.g["extensions"]  # no punctual lights
-    d.g["asset"]["generator"] = "photonmap scripts/make_cornell_submerged.py"
     d.g["asset"]["extras"]["name"] = "cornell-submerged"
     white = d.material({**lambert(WHITE), "name": "white"})
     red = d.material({**lambert(RED), "name": "red"})
     green = d.material({**lambert(GREEN), "name": "green"})
     matte = d.material({**lambert(MATTE), "name": "matte"})
-    light = d.material({"name": "light", "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1],
-                                                                  "metallicFactor": 0.0, "roughnessFactor": 1.0},
-                        "emissiveFactor": [1.0, 0.7607168107902321, 0.36730135421765375], "doubleSided": False,
-                        "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 18.387},
-                                       "KHR_materials_specular": {"specularFactor": 0.0}}})
+    light = d.material(cornell_box.LIGHT)
     glass = d.material({"name": "clear glass", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1],
                                                                         "metallicFactor": 0.0, "roughnessFactor": 0.0},
                         "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1.0},
                                        "KHR_materials_ior": {"ior": 1.5},
                                        "KHR_materials_volume": {"thicknessFactor": 2 * BALL_RADIUS}}})
-    # Inward-facing box, open at z = +1 (CCW seen from inside).
-    quad(d, "floor", [-1, -1, 1], [1, -1, 1], [1, -1, -1], [-1, -1, -1], white)
-    quad(d, "ceiling", [-1, 1, -1], [1, 1, -1], [1, 1, 1], [-1, 1, 1], white)
-    quad(d, "back", [-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1], white)
-    quad(d, "left", [-1, -1, 1], [-1, -1, -1], [-1, 1, -1], [-1, 1, 1], red)
-    quad(d, "right", [1, -1, -1], [1, -1, 1], [1, 1, 1], [1, 1, -1], green)
-    # The area light faces down (its front is -Y), 1 cm under the ceiling.
-    y = 0.99
-    quad(d, "light", [-0.25, y, -0.25], [0.25, y, -0.25], [0.25, y, 0.25], [-0.25, y, 0.25], light)
+    cornell_box.walls(d, white, red, green)
+    cornell_box.area_light(d, light)
     sphere(d, "glass_ball", glass, BALL_CENTRE, BALL_RADIUS, seg=128)
     sphere(d, "submerged_core", matte, BALL_CENTRE, CORE_RADIUS, seg=96)
     sphere(d, "open_sphere", matte, OPEN_CENTRE, CORE_RADIUS, seg=96)
-    d.g["cameras"].append({"name": "camera", "type": "perspective",
-                           "perspective": {"yfov": 0.6860487863861751, "aspectRatio": 1.0, "znear": 0.01}})
-    d.node({"name": "camera", "camera": 0, "translation": [0.0, 0.0, 3.9]})
+    cornell_box.camera(d)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     d.write(out)
 

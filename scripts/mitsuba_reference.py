@@ -2,7 +2,7 @@
 """Makes an independent reference for one of our glTF scenes with Mitsuba 3:
 two independent halves (odd and even seeds of --runs runs of --spp each), their mean as
 reference.exr (+ reference.png, sRGB, clamped), and the residual noise of
-that mean measured from the halves: RMSE(mean - truth) ~ RMSE(a - b) / 2 for equal halves.
+that mean measured from the halves (scripts/reference_halves.py).
 Optionally a cheaper render with a second dielectric model (--sensitivity)
 to find the regions where Mitsuba's model choice for glTF dielectrics does
 not matter (scenes/cornell-plastic/README.md). Writes reference.json with
@@ -22,16 +22,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from mitsuba_render import render, write_exr  # noqa: E402
-
-
-def srgb8(img):
-    x = np.clip(img, 0.0, 1.0)
-    x = np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
-    return (x * 255 + 0.5).astype(np.uint8)
-
-
-def rmse(a, b):
-    return float(np.sqrt(np.mean((a - b) ** 2)))
+from reference_halves import combine_runs, srgb8  # noqa: E402
 
 
 def load_or_render(path, meta_path, **kw):
@@ -60,26 +51,18 @@ def main():
     mi.set_variant("scalar_rgb")
     work, out = Path(a.work), Path(a.out_dir)
     work.mkdir(parents=True, exist_ok=True)
+    out.mkdir(parents=True, exist_ok=True)
     common = dict(gltf=a.scene, spp=a.spp, width=a.width, threads=a.threads, dielectric_model=a.dielectric_model,
                   workdir=str(work))
-    # Half A = seeds 1, 3, 5, ...; half B = seeds 2, 4, ...: independent. With n_A and n_B runs the
-    # spp-weighted mean has noise variance s2 / (n_A + n_B) and A - B has s2 (1 / n_A + 1 / n_B), so
-    # RMSE(mean) = RMSE(A - B) sqrt((1 / (n_A + n_B)) / (1 / n_A + 1 / n_B))  (= RMSE(A - B) / 2 when equal).
     runs = [load_or_render(work / f"half{s}.exr", work / f"half{s}.json", seed=s, **common)
             for s in range(1, a.runs + 1)]
-    n_a, n_b = len(runs[0::2]), len(runs[1::2])
-    ia = sum(img for img, _ in runs[0::2]) / n_a
-    ib = sum(img for img, _ in runs[1::2]) / n_b
-    ref = (n_a * ia + n_b * ib) / (n_a + n_b)
-    noise_factor = ((1 / (n_a + n_b)) / (1 / n_a + 1 / n_b)) ** 0.5
+    ref, halves = combine_runs([img for img, _ in runs])
     write_exr(out / "reference.exr", ref)
     mi.Bitmap(srgb8(ref)).write(str(out / "reference.png"))
     summary = {"renderer": f"Mitsuba {mi.__version__} scalar_rgb, path tracer (NEE + MIS), max_depth 33",
                "dielectric_model": a.dielectric_model, "spp_total": a.runs * a.spp, "width": a.width,
-               "wall_s": [m["wall_s"] for _, m in runs], "cpu_s": [m["cpu_s"] for _, m in runs],
-               "runs_per_half": [n_a, n_b], "rmse_between_halves": rmse(ia, ib),
-               "residual_rmse": rmse(ia, ib) * noise_factor,
-               "mean_rgb": [float(x) for x in ref.mean(axis=(0, 1))], "load": os.getloadavg()}
+               "wall_s": [m["wall_s"] for _, m in runs], "cpu_s": [m["cpu_s"] for _, m in runs]} | halves | {
+                   "load": os.getloadavg()}
     if a.sensitivity:
         model, spp, width = a.sensitivity.split(":")
         img, meta = load_or_render(work / f"sens_{model}.exr", work / f"sens_{model}.json", gltf=a.scene,
