@@ -281,8 +281,8 @@ std::string command_help(const std::string& command) {
         return "usage: photonmap info SCENE [--environment R,G,B|FILE] [--environment-scale S] [--no-default-light]\n\n"
                "Prints the scene's size, its warnings, every light (type, emitted power in W), every material\n"
                "(name, the method's d/s/t weights at normal incidence, roughness, metallic, base colour, IOR,\n"
-               "transmission, emission) and the effects\n"
-               "analysis that decides which photon maps and layers a render builds.\n\n" +
+               "transmission, emission) and the effects analysis that decides which photon maps and layers\n"
+               "a render builds.\n\n" +
                std::string(scene_flags_usage());
     if (command != "render") throw SettingsError("help: unknown command '" + command + "' (render, info)");
     std::string out = "usage: photonmap render SCENE [options]\n\n"

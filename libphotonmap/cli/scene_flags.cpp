@@ -69,11 +69,11 @@ bool parse_scene_flag(const std::vector<std::string>& args, std::size_t& i, Load
 }
 
 const char* scene_flags_usage() {
-    return "  --environment R,G,B|FILE   an environment light: constant radiance (one number: grey) or an\n"
-           "                            equirectangular .hdr/.exr image (README \"Environment light\")\n"
+    return "  --environment R,G,B|FILE     an environment light: a constant radiance (one number: grey)\n"
+           "                               or an equirectangular .hdr/.exr image (docs/environment.md)\n"
            "  --environment-scale S|R,G,B  factor on the environment image\n"
-           "  --no-default-light        a scene with no light stays black (default: a uniform white\n"
-           "                            environment of radiance 1 is added, with a warning)\n";
+           "  --no-default-light           a scene with no light stays black (default: a uniform white\n"
+           "                               environment of radiance 1 is added, with a warning)\n";
 }
 
 } // namespace pm::cli

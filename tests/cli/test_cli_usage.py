@@ -35,6 +35,18 @@ def test_render_help_describes_every_flag_the_parser_knows(run):
     assert info.returncode == 0 and "every material" in info.stdout
 
 
+def test_help_points_only_at_files_the_repository_has(run):
+    for command in ("render", "info"):
+        text = run(command, "--help").stdout
+        assert "README \"" not in text, f"{command} --help names a README section: name a docs/ page"
+        for doc in re.findall(r"\b((?:docs|bench|service|clients)/[\w./-]+\.(?:md|json))", text):
+            assert (REPO / doc).is_file(), f"{command} --help names {doc}, which the repository lacks"
+    # The info options' descriptions start in one column.
+    info = run("info", "--help").stdout
+    columns = {len(m.group(1)) for m in re.finditer(r"^(  --\S+(?: \S+)?\s+)\S", info, re.M)}
+    assert len(columns) == 1, info
+
+
 def test_k_was_split(run):
     r = run("render", CORNELL, "--k", "32")
     assert r.returncode == 64 and "--global-k" in r.stderr and "--caustic-k" in r.stderr
