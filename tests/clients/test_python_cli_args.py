@@ -24,6 +24,12 @@ def test_upload_light_flags():
     assert "environment" not in settings_from_args(a)
 
 
+def test_upload_name():
+    assert parse_args(["upload", "s.glb", "--name", "my box"]).name == "my box"
+    assert parse_args(["upload", "s.glb"]).name is None  # the client then sends the file's name
+    assert "name" not in settings_from_args(parse_args(["upload", "s.glb", "--name", "x"]))
+
+
 @pytest.mark.parametrize("value", ["1,2", "-1,0,0", "nan", "white"])
 def test_upload_refuses_a_bad_environment(value, capsys):
     with pytest.raises(SystemExit) as e:

@@ -132,6 +132,16 @@ def test_scenes_lists_names(server, scene_id):
     assert "cornell-glass.gltf" in line.split()[1], r.stdout
 
 
+def test_upload_name_labels_the_scene(server, scene_path):
+    r = cli(server, "upload", scene_path, "--global-photons", "20000", "--caustic-photons", "50001",
+            "--name", "labelled box", "--no-wait", "--quiet")
+    sid = r.stdout.strip()
+    assert json.loads(cli(server, "status", sid, "--json").stdout)["name"] == "labelled box"
+    listing = cli(server, "scenes").stdout
+    assert any(ln.startswith(sid) and "labelled box" in ln for ln in listing.splitlines()), listing
+    cli(server, "delete", sid)
+
+
 def test_a_gltf_whose_bin_is_missing_is_a_one_line_error(tmp_path):
     from conftest import free_port
     gltf = tmp_path / "scene.gltf"

@@ -144,6 +144,8 @@ def build_parser() -> argparse.ArgumentParser:
     light.add_argument("--no-default-light", dest="default_light", action="store_false", default=None,
                        help="a scene with no light stays black (default: the server gives it a uniform white "
                             "environment of radiance 1, with a warning)")
+    up.add_argument("--name", metavar="NAME",
+                    help="the label `scenes` and the web viewer show (default: the file's name)")
     up.add_argument("--no-wait", action="store_true", help="return once uploaded, do not wait for the build")
     up.add_argument("--wait-timeout", type=float, default=600.0, metavar="S",
                     help="give up waiting for the build after S seconds (default 600)")
@@ -294,8 +296,8 @@ def _err(msg: str) -> None:
 
 # -- commands -------------------------------------------------------------------------
 def cmd_upload(c: Client, args) -> int:
-    up = c.upload_scene(args.scene, environment=args.environment, default_light=args.default_light,
-                        **settings_from_args(args))
+    up = c.upload_scene(args.scene, name=args.name, environment=args.environment,
+                        default_light=args.default_light, **settings_from_args(args))
     scene = up.scene
     if not args.quiet:
         print(f"{'uploaded' if up.created else 'already uploaded'}: {up.id}", file=sys.stderr)
