@@ -56,7 +56,8 @@ function init() {
   $("scene-select").addEventListener("change", (e) => openScene(e.target.value || null));
   for (const button of document.querySelectorAll("#layers button"))
     button.addEventListener("click", () => { if (!button.disabled) selectLayer(button.dataset.layer); });
-  for (const id of ["width", "height", "spp", "filmic", "progressive", "refine"]) $(id).addEventListener("change", () => requestFrame());
+  for (const id of ["width", "height", "spp", "filmic", "progressive", "time-budget"]) $(id).addEventListener("change", () => requestFrame());
+  $("refine").addEventListener("change", () => { showQuality(); requestFrame(); });
   $("quality").addEventListener("change", () => { showQuality(); requestFrame(); });
   $("environment-on").addEventListener("change", showQuality);
   showQuality();

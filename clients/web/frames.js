@@ -29,6 +29,8 @@ export function frameUrl(stage, format = "png") {
   if (stage !== "full") params.set("spp", "1");
   else if (quality) params.set("quality", quality);
   else params.set("spp", String(intInput("spp", 4)));
+  // A converged frame runs progressive passes until its time budget, then answers the last.
+  if (stage === "full" && quality === "converge") setTimeBudget(params);
   params.set("layer", state.layer);
   if (format === "exr") {
     params.set("format", "exr"); // every layer, linear: no exposure or tone curve
@@ -42,11 +44,22 @@ export function frameUrl(stage, format = "png") {
   return `${sceneUrl(state.sceneId)}/frame?${params.toString().replace(/%2C/g, ",")}`;
 }
 
+// time_budget: the seconds typed, else none (the server's default applies).
+function setTimeBudget(params) {
+  const budget = Number($("time-budget").value);
+  if ($("time-budget").value.trim() !== "" && Number.isFinite(budget) && budget > 0)
+    params.set("time_budget", String(budget));
+}
+
 // The full frame's request: with "refine", the server's progressive stream
 // (pass 1 is that same frame, then passes of fresh photons averaged in).
 function wishUrl(stage) {
   const url = frameUrl(stage);
-  return stage === "full" && $("refine").checked ? `${url}&progressive=1` : url;
+  if (stage !== "full" || !$("refine").checked) return url;
+  const extra = new URLSearchParams();
+  if ($("quality").value !== "converge") setTimeBudget(extra); // converge has set it already
+  extra.set("progressive", "1");
+  return `${url}&${extra}`;
 }
 
 export function requestFrame({ preview = false } = {}) {
@@ -84,6 +97,7 @@ async function pump() {
     const blob = await response.blob();
     const roundTrip = performance.now() - t0;
     await showFrame(blob, layer, response.headers, roundTrip, wish.stage, url);
+    showConverged(response.headers);
     state.lastUrl = url;
     showError(null);
     // Progressive refinement: the full frame follows unless a newer wish came meanwhile.
@@ -139,6 +153,14 @@ async function streamRefinements(url, layer, t0) {
   } finally {
     state.stream = null;
   }
+}
+
+// A converged frame (quality=converge) says how many passes it averaged.
+function showConverged(headers) {
+  const passes = headers.get("X-Photonmap-Passes");
+  if (!passes) return;
+  showRefinement({ "x-photonmap-pass": passes, "x-photonmap-error": headers.get("X-Photonmap-Error"),
+                   "x-photonmap-stopped-by": headers.get("X-Photonmap-Stopped-By") });
 }
 
 function showRefinement(headers) {

@@ -22,10 +22,11 @@ export function parseRadiance(text) {
 }
 
 // POST /v1/scenes parameters: a quality preset or the photon counts, and the light switches.
+// "converge" is a frame preset only: its passes run at the default preset, so the upload asks for that.
 export function uploadParams() {
   const params = new URLSearchParams();
   const quality = $("quality").value;
-  if (quality) params.set("quality", quality);
+  if (quality) params.set("quality", quality === "converge" ? "default" : quality);
   else {
     for (const [id, key] of [["global-photons", "global_photons"], ["caustic-photons", "caustic_photons"]]) {
       const v = $(id).value.trim();
@@ -46,6 +47,7 @@ export function showQuality() {
   const preset = $("quality").value !== "";
   for (const id of ["global-photons", "caustic-photons", "spp"]) $(id).disabled = preset;
   $("environment").disabled = !$("environment-on").checked;
+  $("time-budget").disabled = $("quality").value !== "converge" && !$("refine").checked;
 }
 
 export async function upload() {

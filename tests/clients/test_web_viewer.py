@@ -424,3 +424,29 @@ def test_refine_streams_progressive_passes_until_the_view_changes(browser, web_s
     assert browser.execute_script("return window.photonmapViewer.state.stream") is None
     assert browser.find_element(By.ID, "refinement").text == "–"
     assert severe_console_errors(browser) == []
+
+
+def test_converge_preset_asks_for_a_converged_frame(browser, web_server):
+    budget = browser.find_element(By.ID, "time-budget")
+    assert not budget.is_enabled()  # only for converge and refine
+    Select(browser.find_element(By.ID, "quality")).select_by_value("converge")
+    assert budget.is_enabled() and not browser.find_element(By.ID, "spp").is_enabled()
+    # An upload cannot converge: its photon counts are those of the default preset, which the passes use.
+    assert browser.execute_script("return window.photonmapViewer.uploadParams().get('quality')") == "default"
+    before = seq(browser)
+    budget.send_keys("2", Keys.TAB)
+    wait(browser, lambda d: seq(d) > before and "quality=converge" in frame_url(d) and "time_budget=2" in frame_url(d),
+         2 * FRAME_TIMEOUT, "the converged frame")
+    url = frame_url(browser)
+    assert "spp=" not in url and "progressive=1" not in url, url
+    # The last refinement alone, with its pass count and error from the response headers.
+    text = browser.find_element(By.ID, "refinement").text
+    assert text.startswith("pass ") and "error " in text and "done" in text, text
+    assert int(browser.find_element(By.ID, "frame").get_attribute("data-pass")) >= 1
+    assert natural_width(browser) == 64
+    assert severe_console_errors(browser) == []
+    # The download links ask for the same converged frame.
+    assert "quality=converge" in browser.find_element(By.ID, "download-png").get_attribute("href")
+    budget.clear()
+    Select(browser.find_element(By.ID, "quality")).select_by_value("")
+    assert not budget.is_enabled()
