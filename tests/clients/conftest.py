@@ -8,6 +8,7 @@ need it are skipped with the reason.
 
 from __future__ import annotations
 
+import contextlib
 import glob
 import os
 import socket
@@ -168,6 +169,25 @@ class Photonmapd:
             self.proc.wait(timeout=10)
 
 
+@contextlib.contextmanager
+def running_photonmapd(binary: Path, root: Path, web_dir: Path | None = None,
+                       tokens: dict[str, str] | None = None):
+    """A started photonmapd with its data dir in root/data, stopped on exit.
+    tokens ({token: tenant}) go to root/tokens.txt and --auth-tokens;
+    web_dir is served at / (--web-dir)."""
+    data = root / "data"
+    data.mkdir()
+    extra: list[str] = []
+    if tokens:
+        (root / "tokens.txt").write_text("".join(f"{t} {tenant}\n" for t, tenant in tokens.items()))
+        extra = ["--auth-tokens", str(root / "tokens.txt")]
+    srv = Photonmapd(binary, data, web_dir=web_dir, extra_args=extra).start()
+    try:
+        yield srv
+    finally:
+        srv.stop()
+
+
 @pytest.fixture(scope="session")
 def scene_path() -> Path:
     p = find_scene()
@@ -186,10 +206,8 @@ def photonmapd_binary() -> Path:
 
 @pytest.fixture(scope="session")
 def server(photonmapd_binary, tmp_path_factory):
-    data_dir = tmp_path_factory.mktemp("photonmapd-data")
-    srv = Photonmapd(photonmapd_binary, data_dir).start()
-    yield srv
-    srv.stop()
+    with running_photonmapd(photonmapd_binary, tmp_path_factory.mktemp("photonmapd")) as srv:
+        yield srv
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from conftest import REPO, Photonmapd
+from conftest import REPO, running_photonmapd
 from photonmap_client import Client, Unauthorized
 
 TOKEN = "client-test-token-0123456789abcdef"
@@ -18,14 +18,8 @@ SRC = REPO / "clients" / "python" / "src"
 
 @pytest.fixture(scope="module")
 def auth_server(photonmapd_binary, tmp_path_factory):
-    root = tmp_path_factory.mktemp("auth")
-    tokens = root / "tokens.txt"
-    tokens.write_text(f"{TOKEN} alpha\n")
-    data = root / "data"
-    data.mkdir()
-    srv = Photonmapd(photonmapd_binary, data, extra_args=["--auth-tokens", str(tokens)]).start()
-    yield srv
-    srv.stop()
+    with running_photonmapd(photonmapd_binary, tmp_path_factory.mktemp("auth"), tokens={TOKEN: "alpha"}) as srv:
+        yield srv
 
 
 def test_the_token_is_sent_and_a_missing_or_wrong_one_is_typed(auth_server):

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, SMALL_PHOTONS, Photonmapd, make_glb, start_chromium
+from conftest import REPO, SMALL_PHOTONS, make_glb, running_photonmapd, start_chromium
 
 selenium = pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
 from selenium.common.exceptions import TimeoutException  # noqa: E402
@@ -31,19 +31,14 @@ FRAME_TIMEOUT = 45   # seconds for one 64x64 frame, however busy the machine
 
 
 @pytest.fixture(scope="module")
-def web_server(tmp_path_factory):
+def web_server(request, tmp_path_factory):
     url = os.environ.get("PHOTONMAP_WEB_TEST_URL")
-    if url:
+    if url:  # a server already running: no photonmapd binary needed
         yield url.rstrip("/")
         return
-    from conftest import find_photonmapd
-    binary, why = find_photonmapd()
-    if binary is None:
-        pytest.skip(why)
-    srv = Photonmapd(binary, tmp_path_factory.mktemp("photonmapd-web"), web_dir=WEB_DIR)
-    srv.start()
-    yield srv.url
-    srv.stop()
+    binary = request.getfixturevalue("photonmapd_binary")
+    with running_photonmapd(binary, tmp_path_factory.mktemp("photonmapd-web"), web_dir=WEB_DIR) as srv:
+        yield srv.url
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import REPO, SMALL_PHOTONS, Photonmapd, start_chromium
+from conftest import REPO, SMALL_PHOTONS, running_photonmapd, start_chromium
 
 pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
 from selenium.common.exceptions import TimeoutException  # noqa: E402
@@ -28,14 +28,9 @@ FRAME_TIMEOUT = 45
 
 @pytest.fixture(scope="module")
 def auth_server(photonmapd_binary, tmp_path_factory):
-    root = tmp_path_factory.mktemp("viewer-auth")
-    tokens = root / "tokens.txt"
-    tokens.write_text(f"{TOKEN} alpha\n")
-    data = root / "data"
-    data.mkdir()
-    srv = Photonmapd(photonmapd_binary, data, web_dir=WEB_DIR, extra_args=["--auth-tokens", str(tokens)]).start()
-    yield srv
-    srv.stop()
+    with running_photonmapd(photonmapd_binary, tmp_path_factory.mktemp("viewer-auth"), web_dir=WEB_DIR,
+                            tokens={TOKEN: "alpha"}) as srv:
+        yield srv
 
 
 @pytest.fixture(scope="module")
