@@ -1,6 +1,7 @@
 #include "aux_layers.hpp"
 
 #include "camera_rays.hpp"
+#include "frame_sampler.hpp"
 #include "../core/thread_arena.hpp"
 #include "../geometry/embree_scene.hpp"
 #include "../scene/make_surface.hpp"
@@ -16,7 +17,7 @@ namespace pm::detail {
 AuxLayers render_aux_layers(const SceneData& scene, const Camera& camera, const RenderSettings& settings,
                             const PixelRegion& region, const RenderOptions& options) {
     const int w = settings.width, spp = settings.spp, rw = region.width(), rh = region.height();
-    const int max_spp = std::max(spp, settings.max_spp); // render()'s sample stream index stride
+    const int max_spp = std::max(spp, settings.max_spp);
     const CameraRays rays(camera, w, settings.height);
     AuxLayers aux{Image(rw, rh), Image(rw, rh),
                   std::vector<float>(std::size_t(rw) * std::size_t(rh), std::numeric_limits<float>::infinity())};
@@ -25,14 +26,14 @@ AuxLayers render_aux_layers(const SceneData& scene, const Camera& camera, const 
             if (options.cancel && options.cancel->is_cancelled()) throw Cancelled();
             enable_flush_to_zero();
             for (int x = region.x0; x < region.x1; ++x) {
-                // Whole-frame pixel index: the sample streams of render().
+                // Whole-frame pixel index, as the frame sampler's streams use it.
                 const std::uint64_t pixel = std::uint64_t(y) * std::uint64_t(w) + std::uint64_t(x);
                 const std::size_t out = std::size_t(y - region.y0) * std::size_t(rw) + std::size_t(x - region.x0);
                 glm::vec3 albedo(0.0f), normal(0.0f);
                 float depth = std::numeric_limits<float>::infinity();
                 for (int s = 0; s < spp; ++s) {
-                    // The first pass's samples of render(): same streams, same positions.
-                    Rng rng(settings.seed, RngDomain::pixels, pixel * std::uint64_t(max_spp) + std::uint64_t(s));
+                    // The first pass's samples (FrameSampler): same streams, same positions.
+                    Rng rng(settings.seed, RngDomain::pixels, pixel_stream(pixel, max_spp, s));
                     const glm::vec2 j = pixel_jitter(rng, s, spp, jitter_pattern(settings.seed, pixel, 0));
                     const Ray ray = rays.ray(float(x) + j.x, float(y) + j.y);
                     const Hit hit = scene.bvh->intersect_camera(ray); // as render()'s camera rays

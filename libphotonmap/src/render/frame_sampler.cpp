@@ -119,8 +119,8 @@ void FrameSampler::sample_stream(int x, int y, SampleBatch samples, RngDomain do
 
 // The first pass and the adaptive pass draw from the pixel's own streams.
 void FrameSampler::sample_pixel(int x, int y, SampleBatch samples, PixelSum& ps) {
-    const std::uint64_t base = pixel_index(x, y, m_settings.width) * std::uint64_t(m_max_spp) + std::uint64_t(samples.first);
-    sample_stream(x, y, samples, RngDomain::pixels, base, ps, m_clocks.local());
+    sample_stream(x, y, samples, RngDomain::pixels, pixel_stream(pixel_index(x, y, m_settings.width), m_max_spp, samples.first),
+                  ps, m_clocks.local());
 }
 
 void FrameSampler::put_pixel(int x, int y, const PixelSum& ps) {

@@ -49,6 +49,14 @@ struct PixelCount {
     int rounds = 0;
 };
 
+// The stream of sample `first` of a pixel's first-pass and adaptive samples
+// (RngDomain::pixels): max_spp streams a pixel, so the adaptive samples
+// follow the first pass's. The aux layers retrace the first pass's samples
+// from it.
+inline std::uint64_t pixel_stream(std::uint64_t pixel, int max_spp, int first) {
+    return pixel * std::uint64_t(max_spp) + std::uint64_t(first);
+}
+
 // The sample indices [first, first + count) of one batch of a pixel.
 struct SampleBatch {
     int first = 0;

@@ -9,11 +9,11 @@
 // of its blend radius of an earlier one of this block, with nearly the same
 // normal, returns the earlier value.
 //
-// The memo lives and dies with one block's samples (render.cpp opens it per
-// quad at even whole-frame coordinates, and per refined pixel, in a fixed
-// order), so a pixel depends only on its block's samples: images stay the
-// same whatever the thread count, the tile order, the region or the frames
-// rendered before.
+// The memo lives and dies with one block's samples (the frame sampler opens
+// it per quad at even whole-frame coordinates, per refined pixel and per
+// round of a pixel, in a fixed order), so a pixel depends only on its
+// block's samples: images stay the same whatever the thread count, the tile
+// order, the region or the frames rendered before.
 #include <glm/vec3.hpp>
 
 #include <optional>
