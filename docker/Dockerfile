@@ -1,15 +1,19 @@
 # photonmapd image for Kubernetes (deploy/kubernetes). Two stages: build with
-# the project's own install script, run on Debian 12 slim with only the runtime
-# libraries (docker/runtime-packages.txt) and the installed binaries, which
-# find libphotonmap.so through their RPATH ($ORIGIN/../lib). No Docker engine
-# is on the development machines: scripts/runtime-stage.sh performs the
-# runtime stage's steps without Docker, and CI runs it.
+# only the compile dependencies (docker/build-packages.txt), run on Debian 12
+# slim with only the runtime libraries (docker/runtime-packages.txt) and the
+# installed binaries, which find libphotonmap.so through their RPATH
+# ($ORIGIN/../lib). No Docker engine is on the development machines:
+# scripts/runtime-stage.sh performs the runtime stage's steps without Docker,
+# and CI runs it.
 
 FROM debian:12 AS build
+SHELL ["/bin/bash", "-o", "pipefail", "-c"]
 WORKDIR /src/photonmap
 # The package list first, so that a source change does not reinstall the toolchain.
-COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN ./scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+COPY docker/build-packages.txt /tmp/build-packages.txt
+RUN apt-get update \
+ && grep -v '^#' /tmp/build-packages.txt | DEBIAN_FRONTEND=noninteractive xargs apt-get install -y --no-install-recommends \
+ && rm -rf /var/lib/apt/lists/* /tmp/build-packages.txt
 COPY . .
 RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/photonmap \
       -DPHOTONMAP_BUILD_TESTS=OFF -DPHOTONMAP_BUILD_BENCH=OFF \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package photonmap needs to build, test and benchmark.
-# Used by README's first command, by .ci/run and by docker/Dockerfile.
+# Used by README's first command and by .ci/run. docker/Dockerfile installs
+# only what compiling needs (docker/build-packages.txt).
 # Recommends stay on: the toolchain probe (shared/TOOLCHAIN.md) installed with them.
 set -euo pipefail
 SUDO=""
