@@ -1,10 +1,10 @@
 # photonmapd image for Kubernetes (deploy/kubernetes). Two stages: build with
-# only the compile dependencies (docker/build-packages.txt), run on Debian 12
-# slim with only the runtime libraries (docker/runtime-packages.txt) and the
-# installed binaries, which find libphotonmap.so through their RPATH
-# ($ORIGIN/../lib). No Docker engine is on the development machines:
-# scripts/runtime-stage.sh performs the runtime stage's steps without Docker,
-# and CI runs it.
+# only the compile dependencies (docker/build-packages.txt) and a ccache kept
+# in a build cache mount, run on Debian 12 slim with only the runtime
+# libraries (docker/runtime-packages.txt) and the installed binaries, which
+# find libphotonmap.so through their RPATH ($ORIGIN/../lib). No Docker engine
+# is on the development machines: scripts/runtime-stage.sh performs the
+# runtime stage's steps without Docker, and CI runs it.
 
 FROM debian:12 AS build
 SHELL ["/bin/bash", "-o", "pipefail", "-c"]
@@ -15,9 +15,15 @@ RUN apt-get update \
  && grep -v '^#' /tmp/build-packages.txt | DEBIAN_FRONTEND=noninteractive xargs apt-get install -y --no-install-recommends \
  && rm -rf /var/lib/apt/lists/* /tmp/build-packages.txt
 COPY . .
-RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/photonmap \
-      -DPHOTONMAP_BUILD_TESTS=OFF -DPHOTONMAP_BUILD_BENCH=OFF \
+# ccache's store survives between image builds in a cache mount, so a build
+# after a source change recompiles only what changed (the project is C++ only).
+ENV CCACHE_DIR=/root/.cache/ccache
+RUN --mount=type=cache,target=/root/.cache/ccache \
+    ccache --zero-stats >/dev/null \
+ && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/opt/photonmap \
+      -DPHOTONMAP_BUILD_TESTS=OFF -DPHOTONMAP_BUILD_BENCH=OFF -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
  && cmake --build /build \
+ && ccache --show-stats \
  && DESTDIR=/stage cmake --install /build
 
 FROM debian:12-slim AS runtime
