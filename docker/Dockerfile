@@ -2,9 +2,9 @@
 # only the compile dependencies (docker/build-packages.txt) and a ccache kept
 # in a build cache mount, run on Debian 12 slim with only the runtime
 # libraries (docker/runtime-packages.txt) and the installed binaries, which
-# find libphotonmap.so through their RPATH ($ORIGIN/../lib). No Docker engine
-# is on the development machines: scripts/runtime-stage.sh performs the
-# runtime stage's steps without Docker, and CI runs it.
+# find libphotonmap.so through their RPATH ($ORIGIN/../lib). Docker (BuildKit)
+# or Podman builds it; CI builds it with Podman and checks the result from the
+# image's own root (scripts/image-build.sh, docs/deploy.md).
 
 FROM debian:12 AS build
 SHELL ["/bin/bash", "-o", "pipefail", "-c"]
