@@ -100,6 +100,21 @@ def start_chromium(url: str):
     return d
 
 
+def wait_in_browser(driver, condition, timeout: float, what: str, shown=(("error box", "error"),)):
+    """condition(driver) polled every 0.1 s until it is truthy (returned), or
+    the test fails naming what it waited for, the text of the `shown`
+    elements ((label, element id) pairs) and the last browser console lines."""
+    from selenium.common.exceptions import TimeoutException
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+    try:
+        return WebDriverWait(driver, timeout, poll_frequency=0.1).until(lambda d: condition(d))
+    except TimeoutException:
+        texts = ", ".join(f"{label} {driver.find_element(By.ID, eid).text!r}" for label, eid in shown)
+        logs = [e["message"] for e in driver.get_log("browser")][-10:]
+        pytest.fail(f"timed out after {timeout} s waiting for {what}; {texts}, console {logs}")
+
+
 def free_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))

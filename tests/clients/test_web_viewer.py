@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, SMALL_PHOTONS, make_glb, running_photonmapd, start_chromium
+from conftest import REPO, SMALL_PHOTONS, make_glb, running_photonmapd, start_chromium, wait_in_browser
 
 selenium = pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
 from selenium.common.exceptions import TimeoutException  # noqa: E402
@@ -49,14 +49,8 @@ def browser(web_server):
 
 
 def wait(driver, condition, timeout: float, what: str):
-    try:
-        return WebDriverWait(driver, timeout, poll_frequency=0.1).until(lambda d: condition(d))
-    except TimeoutException:
-        status = driver.find_element(By.ID, "build-status").text
-        error = driver.find_element(By.ID, "error").text
-        logs = [e["message"] for e in driver.get_log("browser")][-10:]
-        pytest.fail(f"timed out after {timeout} s waiting for {what}; build status {status!r}, "
-                    f"error box {error!r}, console {logs}")
+    return wait_in_browser(driver, condition, timeout, what,
+                           shown=(("build status", "build-status"), ("error box", "error")))
 
 
 def seq(driver) -> int:

@@ -13,12 +13,11 @@ from __future__ import annotations
 import pytest
 
 from conftest import REPO, SMALL_PHOTONS, running_photonmapd, start_chromium
+from conftest import wait_in_browser as wait
 
 pytest.importorskip("selenium", reason="python3-selenium not installed (apt-get install python3-selenium)")
-from selenium.common.exceptions import TimeoutException  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.common.keys import Keys  # noqa: E402
-from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 
 WEB_DIR = REPO / "clients" / "web"
 TOKEN = "viewer-test-token-0123456789abcdef"
@@ -38,15 +37,6 @@ def browser(auth_server):
     d = start_chromium(auth_server.url + "/")
     yield d
     d.quit()
-
-
-def wait(driver, condition, timeout: float, what: str):
-    try:
-        return WebDriverWait(driver, timeout, poll_frequency=0.1).until(lambda d: condition(d))
-    except TimeoutException:
-        error = driver.find_element(By.ID, "error").text
-        logs = [e["message"] for e in driver.get_log("browser")][-10:]
-        pytest.fail(f"timed out after {timeout} s waiting for {what}; error box {error!r}, console {logs}")
 
 
 def type_token(driver, token: str) -> None:
